@@ -1,0 +1,7 @@
+file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(canyon ${srcs})
+target_compile_options(canyon PRIVATE ${CANYON_WARNINGS})
+target_link_libraries(canyon PRIVATE canyon::gnss canyon::solution canyon::eval yaml-cpp)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(canyon PRIVATE CLI11::CLI11)
+endif()

@@ -1,0 +1,1 @@
+canyon_module(common DEPS Eigen3::Eigen fmt::fmt)

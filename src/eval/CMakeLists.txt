@@ -1,0 +1,1 @@
+canyon_module(eval DEPS canyon::solution)

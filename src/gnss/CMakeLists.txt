@@ -1,0 +1,1 @@
+canyon_module(gnss DEPS canyon::common)

@@ -1,0 +1,42 @@
+#pragma once
+// Satellite position, velocity and clock from broadcast ephemerides.
+//  - GPS, QZSS, Galileo, BeiDou MEO/IGSO: IS-GPS-200 20.3.3.4.3 Keplerian model;
+//    BeiDou GEO with the extra -5 deg rotation of BDS-SIS-ICD 5.2.4.12.
+//  - GLONASS: 4th-order Runge-Kutta integration of the PZ-90 equations of motion (ICD A.3.1.2).
+//  - Clock: polynomial plus relativistic correction -2 sqrt(mu A) e sin(E) / c^2 for Kepler;
+//    tau_n, gamma_n for GLONASS. Group delay (TGD/BGD) is applied by the caller per signal.
+#include <optional>
+
+#include <Eigen/Core>
+
+#include "gnss/ephemeris.h"
+
+namespace canyon::gnss {
+
+struct SatState {
+  Eigen::Vector3d pos = Eigen::Vector3d::Zero();  ///< ECEF at transmission time, m
+  Eigen::Vector3d vel = Eigen::Vector3d::Zero();  ///< ECEF, m/s
+  double clock_s = 0.0;        ///< satellite clock bias incl. relativity, s
+  double clock_drift = 0.0;    ///< s/s
+  double variance_m2 = 0.0;    ///< ephemeris + clock error variance, m^2
+  int health = 0;
+  int freq_channel = 0;        ///< GLONASS k
+  std::array<double, 2> tgd{0, 0};
+};
+
+/// Chooses the ephemeris for `sat` valid at t (nearest toe within the system's validity window,
+/// healthy only unless allow_unhealthy). nullptr if none.
+const KeplerEphemeris* selectKepler(const NavData& nav, SatId sat, GpsTime t, bool allow_unhealthy = false);
+const GlonassEphemeris* selectGlonass(const NavData& nav, SatId sat, GpsTime t, bool allow_unhealthy = false);
+
+SatState keplerState(const KeplerEphemeris& eph, GpsTime t);
+SatState glonassState(const GlonassEphemeris& eph, GpsTime t);
+
+/// Satellite state at transmission time t_tx (GPST), from the best ephemeris; nullopt if none.
+std::optional<SatState> satelliteState(const NavData& nav, SatId sat, GpsTime t_tx,
+                                       bool allow_unhealthy = false);
+
+/// GLONASS frequency channel of a slot from the navigation data (or nullopt).
+std::optional<int> glonassChannel(const NavData& nav, int slot);
+
+}  // namespace canyon::gnss

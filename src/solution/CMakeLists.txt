@@ -1,0 +1,1 @@
+canyon_module(solution DEPS canyon::common)
