@@ -21,7 +21,7 @@ option(CANYON_SANITIZE "Build with address and undefined-behaviour sanitizers" O
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(yaml-cpp REQUIRED)
-find_package(CLI11 CONFIG QUIET)
+find_package(CLI11 CONFIG REQUIRED)
 
 include(cmake/CanyonModule.cmake)
 
@@ -34,6 +34,8 @@ add_subdirectory(src/common)
 add_subdirectory(src/gnss)
 add_subdirectory(src/solution)
 add_subdirectory(src/eval)
+add_subdirectory(src/config)
+add_subdirectory(src/pipeline)
 add_subdirectory(apps/canyon)
 
 if(CANYON_BUILD_TESTS)

@@ -1,0 +1,46 @@
+#include "apps/canyon/summary.h"
+
+#include <fmt/format.h>
+#include <fstream>
+#include <stdexcept>
+
+#include "common/json_writer.h"
+#include "solution/solution.h"
+
+namespace canyon::app {
+namespace {
+double pct(std::size_t a, std::size_t b) { return b ? 100.0 * static_cast<double>(a) / static_cast<double>(b) : 0.0; }
+}  // namespace
+
+std::string summaryLine(const std::string& command, const std::string& mode, const pipeline::RunStats& st) {
+  return fmt::format("canyon {} --mode {}: {} epochs, {} solutions ({:.1f}%), fix rate {:.1f}%, "
+                     "{} rejected observations, {} warnings, {:.2f} s",
+                     command, mode, st.epochs, st.solutions, pct(st.solutions, st.epochs),
+                     100.0 * st.fixRate(), st.rejected_obs, st.warnings, st.seconds);
+}
+
+void writeSummaryJson(const std::string& path, const config::SolveConfig& cfg, const config::Registry& reg,
+                      const pipeline::RunStats& st) {
+  JsonWriter j;
+  j.beginObject();
+  j.value("program", "canyon 0.1.0").value("mode", cfg.mode);
+  j.beginObject("inputs").value("rover", cfg.input.rover).value("base", cfg.input.base);
+  j.beginArray("nav");
+  for (const auto& n : cfg.input.nav) j.element(n);
+  j.endArray().value("imu", cfg.input.imu).value("camera", cfg.input.camera).endObject();
+  j.beginObject("settings");
+  for (const auto& e : reg.entries()) j.value(e.key, e.get());
+  j.endObject();
+  j.value("epochs", st.epochs).value("solutions", st.solutions).value("fix_rate", st.fixRate());
+  j.beginObject("by_quality");
+  for (std::size_t q = 1; q < st.by_quality.size(); ++q)
+    if (st.by_quality[q]) j.value(qualityName(static_cast<Quality>(q)), st.by_quality[q]);
+  j.endObject();
+  j.value("rejected_observations", st.rejected_obs).value("warnings", st.warnings).value("seconds", st.seconds);
+  j.endObject();
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error("cannot write summary " + path);
+  f << j.str();
+}
+
+}  // namespace canyon::app

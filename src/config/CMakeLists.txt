@@ -1,0 +1,1 @@
+canyon_module(config DEPS canyon::gnss yaml-cpp)

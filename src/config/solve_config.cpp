@@ -1,0 +1,75 @@
+#include "config/solve_config.h"
+
+#include <fmt/format.h>
+
+#include "common/diagnostics.h"
+#include "gnss/satellite_id.h"
+
+namespace canyon::config {
+
+void SolveConfig::bind(Registry& r) {
+  r.add("mode", mode, "processing mode", {"spp", "rtk", "rtk-ins", "rtk-ins-vision"});
+  r.add("preset", preset, "platform preset applied before the file and flags", presetNames());
+  r.add("input.rover", input.rover, "rover RINEX observation file");
+  r.add("input.base", input.base, "base RINEX observation file (rtk modes)");
+  r.add("input.nav", input.nav, "RINEX navigation files, comma separated");
+  r.add("input.base_pos", input.base_pos, "base ECEF X,Y,Z in m; empty: base header position");
+  r.add("input.imu", input.imu, "IMU CSV file (EuRoC column order)");
+  r.add("input.camera", input.camera, "stereo image folder with calib.yaml");
+  r.add("input.dataset", input.dataset, "dataset folder (sets all inputs)");
+  r.add("gnss.systems", systems, "constellations to use, letters G,R,E,C,J; empty: all present");
+  r.add("gnss.elevation_mask_deg", elevation_mask_deg, "deg", "elevation mask");
+  r.add("gnss.stochastic", stochastic, "observation weighting model", {"elevation", "cmp"});
+  r.add("gnss.pair_tolerance_s", pair_tolerance_s, "s", "rover/base epoch pairing tolerance");
+  r.add("vision.detector", detector, "dynamic-object detector: none, oracle or a model path");
+  r.add("motion.max_speed_mps", max_speed_mps, "m/s", "plausibility bound on the receiver speed");
+  r.add("output.rate_hz", output_rate_hz, "Hz", "fused modes: output rate, 0 = each GNSS epoch");
+  r.add("input.strict", strict, "treat every warning about damaged input as an error");
+  r.add("spp.cn0_mask_dbhz", spp.cn0_mask_dbhz, "dB-Hz", "C/N0 mask, 0 disables");
+  r.add("spp.use_iono", spp.use_iono, "apply the broadcast (Klobuchar) ionosphere model");
+  r.add("spp.use_tropo", spp.use_tropo, "apply the Saastamoinen troposphere with Niell mapping");
+  r.add("spp.raim_fde", spp.raim_fde, "RAIM fault detection and exclusion");
+  r.add("spp.raim_pfa", spp.raim_pfa, "", "RAIM chi-square false-alarm probability");
+  r.add("spp.raim_max_exclusions", spp.raim_max_exclusions, "", "satellites RAIM may exclude per epoch");
+  r.add("spp.sigma_code_m", spp.sigma_code_m, "m", "code sigma a: var = a^2 + a^2/sin^2(el)");
+  r.add("spp.cn0_weighting", spp.cn0_weighting, "scale code variance by C/N0");
+  r.add("spp.cn0_ref_dbhz", spp.cn0_ref_dbhz, "dB-Hz", "reference C/N0 of the weighting");
+  r.add("spp.max_gdop", spp.max_gdop, "", "epochs with a larger GDOP are invalid");
+  r.add("spp.doppler_velocity", spp.doppler_velocity, "solve velocity and clock drift from Doppler");
+}
+
+void SolveConfig::validate() const {
+  for (const auto& s : systems)
+    if (s.size() != 1 || !gnss::systemFromChar(s[0]))
+      throw UsageError(fmt::format("gnss.systems: '{}' is not a system letter (G,R,E,C,J,S,I)", s));
+  if (elevation_mask_deg < 0.0 || elevation_mask_deg >= 90.0)
+    throw UsageError(fmt::format("gnss.elevation_mask_deg: {} is outside [0, 90)", elevation_mask_deg));
+  if (pair_tolerance_s < 0.0) throw UsageError("gnss.pair_tolerance_s must not be negative");
+  if (max_speed_mps <= 0.0) throw UsageError("motion.max_speed_mps must be positive");
+  if (output_rate_hz < 0.0) throw UsageError("output.rate_hz must not be negative");
+  if (spp.raim_pfa <= 0.0 || spp.raim_pfa >= 1.0) throw UsageError("spp.raim_pfa must be in (0, 1)");
+  if (spp.sigma_code_m <= 0.0) throw UsageError("spp.sigma_code_m must be positive");
+}
+
+unsigned SolveConfig::systemsMask() const {
+  if (systems.empty()) return (1u << gnss::kNumSystems) - 1u;
+  unsigned m = 0;
+  for (const auto& s : systems)
+    if (auto sy = gnss::systemFromChar(s[0])) m |= 1u << gnss::systemIndex(*sy);
+  return m;
+}
+
+const std::vector<std::string>& presetNames() {
+  static const std::vector<std::string> names{"vehicle", "pedestrian", "static"};
+  return names;
+}
+
+std::vector<std::string> presetAssignments(const std::string& name) {
+  // Motion bounds differ per platform; later modes add their motion-model noise here.
+  if (name == "vehicle") return {"motion.max_speed_mps=70"};
+  if (name == "pedestrian") return {"motion.max_speed_mps=8"};
+  if (name == "static") return {"motion.max_speed_mps=1"};
+  throw UsageError(fmt::format("unknown preset '{}' (vehicle, pedestrian, static)", name));
+}
+
+}  // namespace canyon::config

@@ -1,0 +1,48 @@
+#pragma once
+// The effective configuration of `canyon solve`: every key with its default, unit and meaning.
+// Precedence (lowest first): built-in defaults, --preset, --config FILE.yaml, --set, flags.
+#include <string>
+#include <vector>
+
+#include "config/registry.h"
+#include "gnss/spp.h"
+
+namespace canyon::config {
+
+struct InputOptions {
+  std::string rover;              ///< rover RINEX observations
+  std::string base;               ///< base RINEX observations (rtk modes)
+  std::vector<std::string> nav;   ///< RINEX navigation files
+  std::string base_pos;           ///< "X,Y,Z" ECEF m; empty: base header APPROX POSITION
+  std::string imu;                ///< IMU CSV (EuRoC columns)
+  std::string camera;             ///< stereo image folder
+  std::string dataset;            ///< dataset folder; sets the others
+};
+
+struct SolveConfig {
+  std::string mode = "spp";        ///< spp | rtk | rtk-ins | rtk-ins-vision
+  std::string preset = "vehicle";  ///< vehicle | pedestrian | static
+  InputOptions input;
+  std::vector<std::string> systems;  ///< letters G,R,E,C,J; empty: all present in the data
+  double elevation_mask_deg = 10.0;
+  std::string stochastic = "elevation";  ///< elevation | cmp
+  std::string detector = "none";
+  double max_speed_mps = 70.0;   ///< plausibility bound on the receiver speed
+  double output_rate_hz = 0.0;   ///< fused modes: 0 = one line per GNSS epoch
+  double pair_tolerance_s = 0.005;  ///< rover/base epoch pairing tolerance
+  bool strict = false;
+  gnss::SppOptions spp;
+
+  /// Binds every field to its key in `r`. The config must outlive the registry.
+  void bind(Registry& r);
+  /// Throws UsageError naming the key of the first inconsistent value.
+  void validate() const;
+  /// Bitmask of systems (bit systemIndex) from `systems`; all bits when empty.
+  unsigned systemsMask() const;
+};
+
+/// Known preset names and the assignments each applies ("key=value").
+const std::vector<std::string>& presetNames();
+std::vector<std::string> presetAssignments(const std::string& name);  ///< throws UsageError if unknown
+
+}  // namespace canyon::config

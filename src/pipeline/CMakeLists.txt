@@ -1,0 +1,1 @@
+canyon_module(pipeline DEPS canyon::config canyon::gnss canyon::solution)

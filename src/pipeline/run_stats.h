@@ -1,0 +1,21 @@
+#pragma once
+// What a run did, for the one-line summary on stderr and the --summary JSON.
+#include <array>
+#include <cstddef>
+
+namespace canyon::pipeline {
+
+struct RunStats {
+  std::size_t epochs = 0;          ///< rover epochs processed
+  std::size_t solutions = 0;       ///< epochs with a solution written
+  std::array<std::size_t, 8> by_quality{};  ///< index = Quality value
+  std::size_t rejected_obs = 0;    ///< observations excluded (masks, RAIM, outliers)
+  std::size_t warnings = 0;        ///< input warnings
+  double seconds = 0.0;            ///< wall time of the whole run
+
+  double fixRate() const {
+    return solutions ? static_cast<double>(by_quality[1]) / static_cast<double>(solutions) : 0.0;
+  }
+};
+
+}  // namespace canyon::pipeline
