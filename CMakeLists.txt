@@ -36,6 +36,8 @@ add_subdirectory(src/solution)
 add_subdirectory(src/eval)
 add_subdirectory(src/config)
 add_subdirectory(src/pipeline)
+add_subdirectory(src/vision)
+add_subdirectory(src/sim)
 add_subdirectory(apps/canyon)
 
 if(CANYON_BUILD_TESTS)

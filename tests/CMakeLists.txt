@@ -6,6 +6,8 @@ canyon_test(solution)
 canyon_test(eval)
 canyon_test(config)
 canyon_test(pipeline)
+canyon_test(vision)
+canyon_test(sim)
 # CLI contract tests drive the built executable.
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(test_cli ${cli_srcs})
