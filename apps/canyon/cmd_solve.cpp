@@ -9,7 +9,7 @@
 #include "apps/canyon/commands.h"
 #include "apps/canyon/exit_codes.h"
 #include "apps/canyon/summary.h"
-#include "config/solve_config.h"
+#include "pipeline/solve_config.h"
 #include "pipeline/gnss_inputs.h"
 #include "pipeline/run_spp.h"
 #include "solution/writers.h"
@@ -26,20 +26,20 @@ struct SolveArgs {
 };
 
 // Applies defaults < preset < file < --set < explicit flags, in that order.
-void buildConfig(const SolveArgs& a, const CLI::App& cmd, config::SolveConfig& cfg, config::Registry& reg) {
+void buildConfig(const SolveArgs& a, const CLI::App& cmd, pipeline::SolveConfig& cfg, config::Registry& reg) {
   cfg.bind(reg);
   // The preset named on the command line wins over one named in the file, but the preset's values
   // must still sit below the file's, so find the preset name first and apply it before the file.
   std::string preset = cfg.preset;
   if (!a.config_file.empty()) {
-    config::SolveConfig probe;
+    pipeline::SolveConfig probe;
     config::Registry probe_reg;
     probe.bind(probe_reg);
     probe_reg.applyYamlFile(a.config_file);
     preset = probe.preset;
   }
   if (!a.preset.empty()) preset = a.preset;
-  for (const auto& kv : config::presetAssignments(preset)) reg.setAssignment(kv);
+  for (const auto& kv : pipeline::presetAssignments(preset)) reg.setAssignment(kv);
   if (!a.config_file.empty()) reg.applyYamlFile(a.config_file);
   for (const auto& s : a.sets) reg.setAssignment(s);
   cfg.preset = preset;
@@ -69,7 +69,7 @@ void buildConfig(const SolveArgs& a, const CLI::App& cmd, config::SolveConfig& c
 
 int runSolve(const SolveArgs& a, const CLI::App& cmd) {
   const auto t0 = std::chrono::steady_clock::now();
-  config::SolveConfig cfg;
+  pipeline::SolveConfig cfg;
   config::Registry reg;
   buildConfig(a, cmd, cfg, reg);
   if (a.print_config) {
@@ -121,7 +121,7 @@ Command addSolveCommand(CLI::App& root) {
   c->add_option("--stochastic", args->stochastic, "elevation|cmp")->check(CLI::IsMember({"elevation", "cmp"}));
   c->add_option("--detector", args->detector, "none|oracle|PATH");
   c->add_option("--preset", args->preset, "vehicle|pedestrian|static")
-      ->check(CLI::IsMember(config::presetNames()));
+      ->check(CLI::IsMember(pipeline::presetNames()));
   c->add_option("--set", args->sets, "KEY=VALUE configuration override (repeatable)");
   c->add_option("--summary", args->summary, "write a JSON summary of the run");
   c->add_flag("--print-config", args->print_config, "print the effective configuration and exit");

@@ -19,7 +19,7 @@ std::string summaryLine(const std::string& command, const std::string& mode, con
                      100.0 * st.fixRate(), st.rejected_obs, st.warnings, st.seconds);
 }
 
-void writeSummaryJson(const std::string& path, const config::SolveConfig& cfg, const config::Registry& reg,
+void writeSummaryJson(const std::string& path, const pipeline::SolveConfig& cfg, const config::Registry& reg,
                       const pipeline::RunStats& st) {
   JsonWriter j;
   j.beginObject();

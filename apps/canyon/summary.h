@@ -3,13 +3,13 @@
 #include <string>
 
 #include "config/registry.h"
-#include "config/solve_config.h"
+#include "pipeline/solve_config.h"
 #include "pipeline/run_stats.h"
 
 namespace canyon::app {
 
 std::string summaryLine(const std::string& command, const std::string& mode, const pipeline::RunStats& st);
-void writeSummaryJson(const std::string& path, const config::SolveConfig& cfg, const config::Registry& reg,
+void writeSummaryJson(const std::string& path, const pipeline::SolveConfig& cfg, const config::Registry& reg,
                       const pipeline::RunStats& st);
 
 }  // namespace canyon::app

@@ -1,1 +1,1 @@
-canyon_module(config DEPS canyon::gnss yaml-cpp)
+canyon_module(config DEPS canyon::common yaml-cpp)

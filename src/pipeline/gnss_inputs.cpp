@@ -5,7 +5,7 @@
 
 namespace canyon::pipeline {
 
-GnssInputs loadGnssInputs(const config::SolveConfig& cfg, Diagnostics& diag) {
+GnssInputs loadGnssInputs(const SolveConfig& cfg, Diagnostics& diag) {
   if (cfg.input.rover.empty()) throw UsageError("no rover observations: give --rover FILE or --dataset DIR");
   if (cfg.input.nav.empty()) throw UsageError("no navigation data: give --nav FILE (may be repeated)");
   if (cfg.mode != "spp" && cfg.input.base.empty())

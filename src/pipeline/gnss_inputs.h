@@ -4,7 +4,7 @@
 #include <optional>
 
 #include "common/diagnostics.h"
-#include "config/solve_config.h"
+#include "pipeline/solve_config.h"
 #include "gnss/ephemeris.h"
 #include "gnss/observation.h"
 
@@ -17,6 +17,6 @@ struct GnssInputs {
 };
 
 /// Throws UsageError when a required input is missing for the mode.
-GnssInputs loadGnssInputs(const config::SolveConfig& cfg, Diagnostics& diag);
+GnssInputs loadGnssInputs(const SolveConfig& cfg, Diagnostics& diag);
 
 }  // namespace canyon::pipeline

@@ -5,7 +5,7 @@
 
 namespace canyon::pipeline {
 
-gnss::SppOptions sppOptionsFor(const config::SolveConfig& cfg) {
+gnss::SppOptions sppOptionsFor(const SolveConfig& cfg) {
   gnss::SppOptions o = cfg.spp;
   o.elevation_mask_deg = cfg.elevation_mask_deg;
   o.systems_mask = cfg.systemsMask();
@@ -26,7 +26,7 @@ SolutionEpoch toSolutionEpoch(const gnss::SppSolution& s) {
   return e;
 }
 
-RunStats runSpp(const config::SolveConfig& cfg, const GnssInputs& in, SolutionWriter& out) {
+RunStats runSpp(const SolveConfig& cfg, const GnssInputs& in, SolutionWriter& out) {
   const gnss::SppOptions opt = sppOptionsFor(cfg);
   RunStats st;
   std::optional<Eigen::Vector3d> prior;

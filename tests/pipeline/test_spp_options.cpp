@@ -5,7 +5,7 @@
 using namespace canyon;
 
 TEST(RunSpp, OptionsFollowTheConfiguration) {
-  config::SolveConfig cfg;
+  pipeline::SolveConfig cfg;
   cfg.elevation_mask_deg = 17.0;
   cfg.systems = {"G", "C"};
   const gnss::SppOptions o = pipeline::sppOptionsFor(cfg);

@@ -7,7 +7,7 @@
 #include "config/registry.h"
 #include "gnss/spp.h"
 
-namespace canyon::config {
+namespace canyon::pipeline {
 
 struct InputOptions {
   std::string rover;              ///< rover RINEX observations
@@ -34,7 +34,7 @@ struct SolveConfig {
   gnss::SppOptions spp;
 
   /// Binds every field to its key in `r`. The config must outlive the registry.
-  void bind(Registry& r);
+  void bind(config::Registry& r);
   /// Throws UsageError naming the key of the first inconsistent value.
   void validate() const;
   /// Bitmask of systems (bit systemIndex) from `systems`; all bits when empty.
@@ -45,4 +45,4 @@ struct SolveConfig {
 const std::vector<std::string>& presetNames();
 std::vector<std::string> presetAssignments(const std::string& name);  ///< throws UsageError if unknown
 
-}  // namespace canyon::config
+}  // namespace canyon::pipeline

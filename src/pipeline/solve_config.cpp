@@ -1,13 +1,13 @@
-#include "config/solve_config.h"
+#include "pipeline/solve_config.h"
 
 #include <fmt/format.h>
 
 #include "common/diagnostics.h"
 #include "gnss/satellite_id.h"
 
-namespace canyon::config {
+namespace canyon::pipeline {
 
-void SolveConfig::bind(Registry& r) {
+void SolveConfig::bind(config::Registry& r) {
   r.add("mode", mode, "processing mode", {"spp", "rtk", "rtk-ins", "rtk-ins-vision"});
   r.add("preset", preset, "platform preset applied before the file and flags", presetNames());
   r.add("input.rover", input.rover, "rover RINEX observation file");
@@ -72,4 +72,4 @@ std::vector<std::string> presetAssignments(const std::string& name) {
   throw UsageError(fmt::format("unknown preset '{}' (vehicle, pedestrian, static)", name));
 }
 
-}  // namespace canyon::config
+}  // namespace canyon::pipeline

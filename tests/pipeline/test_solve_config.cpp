@@ -1,10 +1,11 @@
 #include <gtest/gtest.h>
 
 #include "common/diagnostics.h"
-#include "config/solve_config.h"
+#include "pipeline/solve_config.h"
 
 using namespace canyon;
-using namespace canyon::config;
+using namespace canyon::pipeline;
+using canyon::config::Registry;
 
 TEST(Registry, SetsTypedFieldsAndRejectsUnknownKeys) {
   SolveConfig cfg;
