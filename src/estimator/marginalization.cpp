@@ -1,0 +1,215 @@
+#include "estimator/marginalization.h"
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include <Eigen/Eigenvalues>
+
+namespace canyon::estimator {
+namespace {
+
+struct BlockInfo {
+  int offset = 0;  // in the tangent vector
+  int ambient = 0;
+  int tangent = 0;
+  const ceres::Manifold* manifold = nullptr;
+};
+
+using Layout = std::map<double*, BlockInfo>;
+
+// Accumulates H and g of `residual_blocks` over the blocks in `layout`; blocks not in the layout
+// are treated as constants.
+void accumulate(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& residual_blocks,
+                const Layout& layout, Eigen::MatrixXd& H, Eigen::VectorXd& g) {
+  for (auto rid : residual_blocks) {
+    std::vector<double*> params;
+    problem.GetParameterBlocksForResidualBlock(rid, &params);
+    const ceres::CostFunction* cost = problem.GetCostFunctionForResidualBlock(rid);
+    const ceres::LossFunction* loss = problem.GetLossFunctionForResidualBlock(rid);
+    const int nr = cost->num_residuals();
+    Eigen::VectorXd r(nr);
+    std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> jac(params.size());
+    std::vector<double*> jac_ptrs(params.size());
+    for (std::size_t i = 0; i < params.size(); ++i) {
+      jac[i].resize(nr, cost->parameter_block_sizes()[i]);
+      jac_ptrs[i] = jac[i].data();
+    }
+    if (!cost->Evaluate(params.data(), r.data(), jac_ptrs.data())) continue;  // skip a failed linearization
+    if (loss) {
+      // First-order robust correction: scale residual and Jacobian by sqrt(rho'(s)).
+      double rho[3];
+      loss->Evaluate(r.squaredNorm(), rho);
+      const double s = std::sqrt(std::max(rho[1], 0.0));
+      r *= s;
+      for (auto& j : jac) j *= s;
+    }
+    // Tangent-space Jacobians of the blocks in the layout.
+    std::vector<std::pair<const BlockInfo*, Eigen::MatrixXd>> tj;
+    for (std::size_t i = 0; i < params.size(); ++i) {
+      auto it = layout.find(params[i]);
+      if (it == layout.end()) continue;
+      const BlockInfo& b = it->second;
+      Eigen::MatrixXd J;
+      if (b.manifold) {
+        Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> plus(b.ambient, b.tangent);
+        b.manifold->PlusJacobian(params[i], plus.data());
+        J = jac[i] * plus;
+      } else {
+        J = jac[i];
+      }
+      tj.emplace_back(&b, std::move(J));
+    }
+    for (const auto& [bi, Ji] : tj) {
+      g.segment(bi->offset, bi->tangent) += Ji.transpose() * r;
+      for (const auto& [bj, Jj] : tj) H.block(bi->offset, bj->offset, bi->tangent, bj->tangent) += Ji.transpose() * Jj;
+    }
+  }
+}
+
+int addToLayout(ceres::Problem& problem, double* block, Layout& layout, int offset) {
+  BlockInfo b;
+  b.offset = offset;
+  b.ambient = problem.ParameterBlockSize(block);
+  b.tangent = problem.ParameterBlockTangentSize(block);
+  b.manifold = problem.GetManifold(block);
+  layout[block] = b;
+  return offset + b.tangent;
+}
+
+}  // namespace
+
+MarginalizationPrior::MarginalizationPrior(std::vector<Block> blocks, Eigen::MatrixXd J0, Eigen::VectorXd r0)
+    : blocks_(std::move(blocks)), J0_(std::move(J0)), r0_(std::move(r0)) {
+  for (const auto& b : blocks_) mutable_parameter_block_sizes()->push_back(b.ambient_size);
+  set_num_residuals(static_cast<int>(r0_.size()));
+}
+
+std::vector<double*> MarginalizationPrior::parameterBlocks() const {
+  std::vector<double*> p;
+  for (const auto& b : blocks_) p.push_back(b.address);
+  return p;
+}
+
+bool MarginalizationPrior::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  const int total_tangent = static_cast<int>(J0_.cols());
+  Eigen::VectorXd dx(total_tangent);
+  int off = 0;
+  for (std::size_t i = 0; i < blocks_.size(); ++i) {
+    const Block& b = blocks_[i];
+    if (b.manifold) {
+      if (!b.manifold->Minus(parameters[i], b.x0.data(), dx.data() + off)) return false;
+    } else {
+      dx.segment(off, b.tangent_size) = Eigen::Map<const Eigen::VectorXd>(parameters[i], b.ambient_size) - b.x0;
+    }
+    off += b.tangent_size;
+  }
+  Eigen::Map<Eigen::VectorXd> r(residuals, num_residuals());
+  r = r0_ + J0_ * dx;
+  if (!jacobians) return true;
+  off = 0;
+  for (std::size_t i = 0; i < blocks_.size(); ++i) {
+    const Block& b = blocks_[i];
+    if (jacobians[i]) {
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(jacobians[i], num_residuals(),
+                                                                                         b.ambient_size);
+      if (b.manifold) {
+        // d(Minus(x, x0))/dx in ambient coordinates, to first order the pseudo-inverse of PlusJacobian.
+        Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> mj(b.tangent_size, b.ambient_size);
+        if (!b.manifold->MinusJacobian(parameters[i], mj.data())) return false;
+        J = J0_.middleCols(off, b.tangent_size) * mj;
+      } else {
+        J = J0_.middleCols(off, b.tangent_size);
+      }
+    }
+    off += b.tangent_size;
+  }
+  return true;
+}
+
+const MarginalizationPrior* marginalize(ceres::Problem& problem, const std::vector<double*>& drop, double eps) {
+  const std::set<double*> drop_set(drop.begin(), drop.end());
+  std::set<ceres::ResidualBlockId> rset;
+  for (double* p : drop) {
+    std::vector<ceres::ResidualBlockId> rs;
+    problem.GetResidualBlocksForParameterBlock(p, &rs);
+    rset.insert(rs.begin(), rs.end());
+  }
+  std::vector<ceres::ResidualBlockId> residuals(rset.begin(), rset.end());
+  // Kept blocks: variable blocks connected to the dropped ones, in a stable order.
+  std::vector<double*> keep;
+  for (auto rid : residuals) {
+    std::vector<double*> ps;
+    problem.GetParameterBlocksForResidualBlock(rid, &ps);
+    for (double* p : ps)
+      if (!drop_set.count(p) && !problem.IsParameterBlockConstant(p) &&
+          std::find(keep.begin(), keep.end(), p) == keep.end())
+        keep.push_back(p);
+  }
+  Layout layout;
+  int m = 0;
+  for (double* p : drop)
+    if (!problem.IsParameterBlockConstant(p)) m = addToLayout(problem, p, layout, m);
+  int n = m;
+  for (double* p : keep) n = addToLayout(problem, p, layout, n);
+  const int k = n - m;
+
+  const MarginalizationPrior* prior = nullptr;
+  if (k > 0 && !residuals.empty()) {
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
+    accumulate(problem, residuals, layout, H, g);
+    Eigen::MatrixXd Hs = H.bottomRightCorner(k, k);
+    Eigen::VectorXd gs = g.tail(k);
+    if (m > 0) {
+      // Pseudo-inverse of H_mm through its eigen-decomposition: unobservable directions of the
+      // dropped blocks carry no information and must not inflate the prior.
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (H.topLeftCorner(m, m) + H.topLeftCorner(m, m).transpose()));
+      const double tol = eps * std::max(1.0, es.eigenvalues().cwiseAbs().maxCoeff());
+      Eigen::VectorXd inv = es.eigenvalues().unaryExpr([tol](double l) { return l > tol ? 1.0 / l : 0.0; });
+      const Eigen::MatrixXd Hmm_inv = es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
+      const Eigen::MatrixXd Hkm = H.bottomLeftCorner(k, m);
+      Hs -= Hkm * Hmm_inv * Hkm.transpose();
+      gs -= Hkm * Hmm_inv * g.head(m);
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (Hs + Hs.transpose()));
+    const double tol = eps * std::max(1.0, es.eigenvalues().cwiseAbs().maxCoeff());
+    Eigen::VectorXd s(k), s_inv(k);
+    for (int i = 0; i < k; ++i) {
+      const double l = es.eigenvalues()(i);
+      s(i) = l > tol ? std::sqrt(l) : 0.0;
+      s_inv(i) = l > tol ? 1.0 / std::sqrt(l) : 0.0;
+    }
+    const Eigen::MatrixXd J0 = s.asDiagonal() * es.eigenvectors().transpose();
+    const Eigen::VectorXd r0 = s_inv.asDiagonal() * es.eigenvectors().transpose() * gs;
+    std::vector<MarginalizationPrior::Block> blocks;
+    for (double* p : keep) {
+      const BlockInfo& b = layout[p];
+      blocks.push_back({p, b.ambient, b.tangent, b.manifold, Eigen::Map<const Eigen::VectorXd>(p, b.ambient)});
+    }
+    auto* cost = new MarginalizationPrior(std::move(blocks), J0, r0);
+    problem.AddResidualBlock(cost, nullptr, cost->parameterBlocks());
+    prior = cost;
+  }
+  for (auto rid : residuals) problem.RemoveResidualBlock(rid);
+  for (double* p : drop) problem.RemoveParameterBlock(p);
+  return prior;
+}
+
+Eigen::MatrixXd informationMatrix(ceres::Problem& problem, const std::vector<double*>& blocks) {
+  Layout layout;
+  int n = 0;
+  for (double* p : blocks) n = addToLayout(problem, p, layout, n);
+  std::set<ceres::ResidualBlockId> rset;
+  for (double* p : blocks) {
+    std::vector<ceres::ResidualBlockId> rs;
+    problem.GetResidualBlocksForParameterBlock(p, &rs);
+    rset.insert(rs.begin(), rs.end());
+  }
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
+  accumulate(problem, std::vector<ceres::ResidualBlockId>(rset.begin(), rset.end()), layout, H, g);
+  return H;
+}
+
+}  // namespace canyon::estimator
