@@ -1,0 +1,97 @@
+#include "estimator/gnss_window.h"
+
+#include <algorithm>
+
+#include "estimator/marginalization.h"
+
+namespace canyon::estimator {
+namespace {
+
+// r = (x - x0) / sigma on one scalar block: the weak initial prior of a new ambiguity, which also
+// removes the common-offset rank deficiency of single-difference ambiguities under double differences.
+class ScalarPrior : public ceres::SizedCostFunction<1, 1> {
+ public:
+  ScalarPrior(double x0, double sigma) : x0_(x0), w_(1.0 / sigma) {}
+  bool Evaluate(double const* const* x, double* r, double** j) const override {
+    r[0] = w_ * (x[0][0] - x0_);
+    if (j && j[0]) j[0][0] = w_;
+    return true;
+  }
+
+ private:
+  double x0_, w_;
+};
+
+std::unique_ptr<ceres::Problem> makeProblem() {
+  ceres::Problem::Options o;
+  o.enable_fast_removal = true;
+  return std::make_unique<ceres::Problem>(o);
+}
+
+}  // namespace
+
+GnssWindow::GnssWindow(int max_epochs) : max_epochs_(std::max(2, max_epochs)), problem_(makeProblem()) {}
+
+GnssWindow::~GnssWindow() = default;
+
+EpochState& GnssWindow::addEpoch(GpsTime t) {
+  auto s = std::make_unique<EpochState>();
+  s->time = t;
+  problem_->AddParameterBlock(s->p, 3);
+  problem_->AddParameterBlock(s->v, 3);
+  problem_->AddParameterBlock(s->d, 1);
+  epochs_.push_back(std::move(s));
+  return *epochs_.back();
+}
+
+Ambiguity& GnssWindow::ambiguity(const AmbiguityKey& k, double init, double prior_sigma_cyc, bool* created) {
+  auto it = ambs_.find(k);
+  if (created) *created = it == ambs_.end();
+  if (it != ambs_.end()) return *it->second;
+  auto a = std::make_unique<Ambiguity>();
+  a->value[0] = init;
+  problem_->AddParameterBlock(a->value, 1);
+  problem_->AddResidualBlock(new ScalarPrior(init, prior_sigma_cyc), nullptr, a->value);
+  return *(ambs_[k] = std::move(a));
+}
+
+Ambiguity* GnssWindow::findAmbiguity(const AmbiguityKey& k) {
+  auto it = ambs_.find(k);
+  return it == ambs_.end() ? nullptr : it->second.get();
+}
+
+void GnssWindow::marginalizeOld() {
+  while (static_cast<int>(epochs_.size()) > max_epochs_) {
+    EpochState& old = *epochs_.front();
+    std::vector<double*> drop{old.p, old.v, old.d};
+    // Ambiguities last used at or before the oldest epoch leave with it.
+    std::vector<AmbiguityKey> gone;
+    for (auto& [k, a] : ambs_)
+      if (a->last_used <= old.time) {
+        drop.push_back(a->value);
+        gone.push_back(k);
+      }
+    marginalize(*problem_, drop);
+    for (const auto& k : gone) ambs_.erase(k);
+    epochs_.pop_front();
+  }
+}
+
+void GnssWindow::reset() {
+  problem_ = makeProblem();
+  epochs_.clear();
+  ambs_.clear();
+}
+
+std::vector<double*> GnssWindow::variableBlocks() const {
+  std::vector<double*> b;
+  for (const auto& e : epochs_) {
+    b.push_back(e->p);
+    b.push_back(e->v);
+    b.push_back(e->d);
+  }
+  for (const auto& [k, a] : ambs_) b.push_back(a->value);
+  return b;
+}
+
+}  // namespace canyon::estimator

@@ -1,0 +1,76 @@
+#pragma once
+// The sliding window of GNSS epochs over one ceres::Problem — the estimator core that RTK uses
+// and the fused modes extend with IMU and camera factors.
+//
+// State per epoch k (ECEF): p_k (3, antenna position), v_k (3), d_k (1, receiver clock drift, m/s).
+// Ambiguities: one single-difference ambiguity (cycles) per (satellite, band, arc); an arc ends at
+// a cycle slip or loss of lock. When the window exceeds its size the oldest epoch is marginalized
+// (Schur complement, marginalization.h), together with ambiguities no longer observed.
+#include <deque>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+#include <ceres/ceres.h>
+
+#include "common/time.h"
+#include "gnss/satellite_id.h"
+
+namespace canyon::estimator {
+
+struct EpochState {
+  GpsTime time;
+  double p[3] = {0, 0, 0};
+  double v[3] = {0, 0, 0};
+  double d[1] = {0};
+};
+
+struct AmbiguityKey {
+  gnss::SatId sat;
+  char band = '1';
+  int arc = 0;
+  auto operator<=>(const AmbiguityKey&) const = default;
+};
+
+struct Ambiguity {
+  double value[1] = {0};     ///< cycles
+  GpsTime last_used;         ///< last epoch with a phase factor on it
+  int epochs = 0;            ///< epochs observed on this arc
+  bool held = false;         ///< has a hold constraint from a validated fix
+};
+
+class GnssWindow {
+ public:
+  explicit GnssWindow(int max_epochs);
+  ~GnssWindow();
+  GnssWindow(const GnssWindow&) = delete;
+  GnssWindow& operator=(const GnssWindow&) = delete;
+
+  ceres::Problem& problem() { return *problem_; }
+  EpochState& addEpoch(GpsTime t);
+  std::deque<std::unique_ptr<EpochState>>& epochs() { return epochs_; }
+  EpochState* latest() { return epochs_.empty() ? nullptr : epochs_.back().get(); }
+  EpochState* previous() { return epochs_.size() < 2 ? nullptr : epochs_[epochs_.size() - 2].get(); }
+
+  /// Existing ambiguity or a new one initialised to `init` with a weak prior sigma (cycles).
+  Ambiguity& ambiguity(const AmbiguityKey& k, double init, double prior_sigma_cyc, bool* created = nullptr);
+  Ambiguity* findAmbiguity(const AmbiguityKey& k);
+  std::map<AmbiguityKey, std::unique_ptr<Ambiguity>>& ambiguities() { return ambs_; }
+
+  /// Marginalizes the oldest epochs beyond max_epochs and ambiguities unused in the window.
+  void marginalizeOld();
+  /// Drops everything (after a long outage or divergence).
+  void reset();
+
+  /// All variable parameter blocks in a fixed order: states oldest first, then ambiguities.
+  std::vector<double*> variableBlocks() const;
+
+ private:
+  int max_epochs_;
+  std::unique_ptr<ceres::Problem> problem_;
+  std::deque<std::unique_ptr<EpochState>> epochs_;
+  std::map<AmbiguityKey, std::unique_ptr<Ambiguity>> ambs_;
+};
+
+}  // namespace canyon::estimator

@@ -1,0 +1,92 @@
+#pragma once
+// RTK in the sliding window: per epoch, single differences against the base, cycle-slip arcs,
+// DD code and phase groups (one per system and band), Doppler, a constant-velocity motion model,
+// a Ceres solve with residual-based outlier rejection, and integer ambiguity resolution of the
+// window's float ambiguities with partial fixing and validation (optionally fix-and-hold).
+#include <map>
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "estimator/gnss_window.h"
+#include "gnss/ephemeris.h"
+#include "gnss/observation.h"
+#include "gnss/single_difference.h"
+#include "gnss/stochastic_model.h"
+
+namespace canyon::estimator {
+
+struct PhaseGroupRef;
+
+struct RtkOptions {
+  int window_epochs = 10;            ///< states in the sliding window
+  double q_horizontal = 4.0;         ///< white-acceleration density, m^2/s^3 (vehicle)
+  double q_vertical = 0.5;           ///< m^2/s^3
+  double clock_drift_sigma = 2.0;    ///< random walk of the clock drift, m/s/sqrt(s)
+  double sigma_doppler_mps = 0.1;    ///< zenith Doppler sigma, m/s
+  double max_gap_s = 30.0;           ///< longer gaps reset the window
+  double max_age_s = 30.0;           ///< oldest usable base epoch
+  double amb_prior_sigma_m = 30.0;   ///< initial prior of a new ambiguity, m
+  double outlier_sigma = 4.0;        ///< reject DD residuals beyond this many sigma
+  int max_outlier_rounds = 4;
+  double ratio_threshold = 3.0;      ///< LAMBDA ratio test
+  double min_success_rate = 0.99;    ///< bootstrapped success rate of the fixed subset
+  int min_fixed = 4;                 ///< fewest ambiguities in a fixed subset
+  double min_fix_elevation_deg = 15.0;  ///< lower ambiguities are dropped first in partial fixing
+  bool glonass_ar = false;           ///< fix GLONASS FDMA ambiguities (inter-frequency biases!)
+  bool fix_and_hold = true;          ///< constrain validated fixes in later epochs
+  double hold_sigma_cyc = 0.02;      ///< sigma of the hold constraint, cycles
+  double validation_sigma = 4.0;     ///< fixed phase residual bound, sigma
+  gnss::StochasticOptions stochastic;
+  gnss::SdOptions sd;
+};
+
+struct RtkEpochResult {
+  GpsTime time;
+  bool valid = false;
+  int quality = 0;  ///< 1 fixed, 2 float, 4 code-only DGNSS (RTKLIB Q codes)
+  Eigen::Vector3d pos = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d pos_cov = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d vel = Eigen::Vector3d::Zero();
+  double ratio = 0.0;
+  int num_fixed = 0;
+  int num_sats = 0;
+  double age_s = 0.0;
+  int rejected = 0;  ///< DD observations rejected as outliers
+  std::string note;
+};
+
+class RtkEstimator {
+ public:
+  RtkEstimator(RtkOptions opt, const gnss::NavData& nav, const Eigen::Vector3d& base_pos);
+
+  /// One rover epoch with its paired base epoch; `apriori` is e.g. the SPP position (needed
+  /// before the window has a state).
+  RtkEpochResult process(const gnss::ObsEpoch& rover, const gnss::ObsEpoch& base, double age_s,
+                         const Eigen::Vector3d& apriori, const std::optional<Eigen::Vector3d>& apriori_vel);
+
+ private:
+  struct ArcState {
+    int arc = 0;
+    GpsTime last_t;
+    double last_phase_m = 0.0;       // rover - base SD phase, m
+    double last_code_m = 0.0;
+    double last_range_rate = 0.0;    // from Doppler, m/s (rover)
+    bool have = false;
+  };
+  void updateArcs(const gnss::SdEpoch& sd, double dt);
+  double solve(int max_iterations);
+  void addDoppler(const gnss::SdEpoch& sd, EpochState& s);
+  void resolve(RtkEpochResult& out, const std::vector<PhaseGroupRef>& groups);
+
+  RtkOptions opt_;
+  const gnss::NavData& nav_;
+  Eigen::Vector3d base_pos_;
+  Eigen::Matrix3d R_enu_ecef_;
+  GnssWindow window_;
+  gnss::CmpTracker cmp_;
+  std::map<std::pair<gnss::SatId, char>, ArcState> arcs_;
+};
+
+}  // namespace canyon::estimator
