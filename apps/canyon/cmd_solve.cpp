@@ -11,6 +11,7 @@
 #include "apps/canyon/summary.h"
 #include "pipeline/solve_config.h"
 #include "pipeline/gnss_inputs.h"
+#include "pipeline/run_rtk.h"
 #include "pipeline/run_spp.h"
 #include "solution/writers.h"
 
@@ -77,8 +78,8 @@ int runSolve(const SolveArgs& a, const CLI::App& cmd) {
     return kExitOk;
   }
   if (a.out.empty()) throw UsageError("--out FILE is required");
-  if (cfg.mode != "spp")
-    throw UsageError(fmt::format("mode '{}' is not available in this build yet (available: spp)", cfg.mode));
+  if (cfg.mode != "spp" && cfg.mode != "rtk")
+    throw UsageError(fmt::format("mode '{}' is not available in this build yet (available: spp, rtk)", cfg.mode));
   if (!formatForPath(a.out)) throw UsageError(fmt::format("--out {}: unknown extension (use .pos, .csv, .nmea or .tum)", a.out));
 
   Diagnostics diag(cfg.strict);
@@ -88,11 +89,13 @@ int runSolve(const SolveArgs& a, const CLI::App& cmd) {
   SolutionInfo info;
   info.mode = cfg.mode;
   info.inputs = {cfg.input.rover};
+  if (cfg.mode != "spp") info.inputs.push_back(cfg.input.base);
   for (const auto& n : cfg.input.nav) info.inputs.push_back(n);
   info.elevation_mask_deg = cfg.elevation_mask_deg;
   info.systems = reg.get("gnss.systems");
   auto writer = makeSolutionWriter(a.out, info);
-  pipeline::RunStats st = pipeline::runSpp(cfg, in, *writer);
+  pipeline::RunStats st =
+      cfg.mode == "spp" ? pipeline::runSpp(cfg, in, *writer) : pipeline::runRtk(cfg, in, *writer);
   st.warnings = diag.count();
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::fprintf(stderr, "%s\n", summaryLine("solve", cfg.mode, st).c_str());

@@ -20,6 +20,7 @@ void SolveConfig::bind(config::Registry& r) {
   r.add("gnss.systems", systems, "constellations to use, letters G,R,E,C,J; empty: all present");
   r.add("gnss.elevation_mask_deg", elevation_mask_deg, "deg", "elevation mask");
   r.add("gnss.stochastic", stochastic, "observation weighting model", {"elevation", "cmp"});
+  r.add("gnss.cmp_formula", cmp_formula, "CMP variance formula", {"rms", "paper"});
   r.add("gnss.pair_tolerance_s", pair_tolerance_s, "s", "rover/base epoch pairing tolerance");
   r.add("vision.detector", detector, "dynamic-object detector: none, oracle or a model path");
   r.add("motion.max_speed_mps", max_speed_mps, "m/s", "plausibility bound on the receiver speed");
@@ -36,6 +37,26 @@ void SolveConfig::bind(config::Registry& r) {
   r.add("spp.cn0_ref_dbhz", spp.cn0_ref_dbhz, "dB-Hz", "reference C/N0 of the weighting");
   r.add("spp.max_gdop", spp.max_gdop, "", "epochs with a larger GDOP are invalid");
   r.add("spp.doppler_velocity", spp.doppler_velocity, "solve velocity and clock drift from Doppler");
+  r.add("rtk.window_epochs", rtk.window_epochs, "", "epochs in the sliding window");
+  r.add("rtk.q_horizontal", rtk.q_horizontal, "m^2/s^3", "white-acceleration density, horizontal");
+  r.add("rtk.q_vertical", rtk.q_vertical, "m^2/s^3", "white-acceleration density, vertical");
+  r.add("rtk.clock_drift_sigma", rtk.clock_drift_sigma, "m/s/sqrt(s)", "receiver clock-drift random walk");
+  r.add("rtk.sigma_doppler_mps", rtk.sigma_doppler_mps, "m/s", "zenith Doppler sigma");
+  r.add("rtk.max_gap_s", rtk.max_gap_s, "s", "longer gaps restart the window");
+  r.add("rtk.max_age_s", rtk.max_age_s, "s", "oldest usable base epoch");
+  r.add("rtk.outlier_sigma", rtk.outlier_sigma, "", "reject DD residuals beyond this many sigma");
+  r.add("rtk.ratio_threshold", rtk.ratio_threshold, "", "ambiguity ratio test threshold");
+  r.add("rtk.min_success_rate", rtk.min_success_rate, "", "bootstrapped success rate of a fixed subset");
+  r.add("rtk.min_fixed", rtk.min_fixed, "", "fewest ambiguities in a fixed subset");
+  r.add("rtk.min_fix_elevation_deg", rtk.min_fix_elevation_deg, "deg", "ambiguities below are dropped first");
+  r.add("rtk.glonass_ar", rtk.glonass_ar, "fix GLONASS ambiguities");
+  r.add("rtk.fix_and_hold", rtk.fix_and_hold, "hold validated fixes as constraints");
+  r.add("rtk.hold_sigma_cyc", rtk.hold_sigma_cyc, "cycles", "sigma of a hold constraint");
+  r.add("rtk.validation_sigma", rtk.validation_sigma, "", "fixed phase residual bound, sigma");
+  r.add("rtk.sigma0_code_m", rtk.stochastic.sigma0_code_m, "m", "zenith code sigma of the stochastic model");
+  r.add("rtk.sigma0_phase_m", rtk.stochastic.sigma0_phase_m, "m", "zenith phase sigma of the stochastic model");
+  r.add("rtk.cmp_window", rtk.stochastic.cmp_window, "epochs", "CMP running window");
+  r.add("rtk.cmp_weights_phase", rtk.stochastic.cmp_weights_phase, "CMP term also weights the phase");
 }
 
 void SolveConfig::validate() const {
@@ -66,9 +87,9 @@ const std::vector<std::string>& presetNames() {
 
 std::vector<std::string> presetAssignments(const std::string& name) {
   // Motion bounds differ per platform; later modes add their motion-model noise here.
-  if (name == "vehicle") return {"motion.max_speed_mps=70"};
-  if (name == "pedestrian") return {"motion.max_speed_mps=8"};
-  if (name == "static") return {"motion.max_speed_mps=1"};
+  if (name == "vehicle") return {"motion.max_speed_mps=70", "rtk.q_horizontal=4", "rtk.q_vertical=0.5"};
+  if (name == "pedestrian") return {"motion.max_speed_mps=8", "rtk.q_horizontal=1", "rtk.q_vertical=0.1"};
+  if (name == "static") return {"motion.max_speed_mps=1", "rtk.q_horizontal=1e-6", "rtk.q_vertical=1e-6"};
   throw UsageError(fmt::format("unknown preset '{}' (vehicle, pedestrian, static)", name));
 }
 

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "config/registry.h"
+#include "estimator/rtk_estimator.h"
 #include "gnss/spp.h"
 
 namespace canyon::pipeline {
@@ -26,12 +27,14 @@ struct SolveConfig {
   std::vector<std::string> systems;  ///< letters G,R,E,C,J; empty: all present in the data
   double elevation_mask_deg = 10.0;
   std::string stochastic = "elevation";  ///< elevation | cmp
+  std::string cmp_formula = "rms";       ///< rms (ours) | paper (as printed in Li et al. 2025)
   std::string detector = "none";
   double max_speed_mps = 70.0;   ///< plausibility bound on the receiver speed
   double output_rate_hz = 0.0;   ///< fused modes: 0 = one line per GNSS epoch
   double pair_tolerance_s = 0.005;  ///< rover/base epoch pairing tolerance
   bool strict = false;
   gnss::SppOptions spp;
+  estimator::RtkOptions rtk;
 
   /// Binds every field to its key in `r`. The config must outlive the registry.
   void bind(config::Registry& r);

@@ -1,0 +1,82 @@
+#include "pipeline/run_rtk.h"
+
+#include <fmt/format.h>
+#include <sstream>
+
+#include "common/progress.h"
+#include "estimator/rtk_estimator.h"
+#include "gnss/spp.h"
+#include "pipeline/run_spp.h"
+
+namespace canyon::pipeline {
+
+Eigen::Vector3d basePosition(const SolveConfig& cfg, const GnssInputs& in) {
+  if (!cfg.input.base_pos.empty()) {
+    std::stringstream ss(cfg.input.base_pos);
+    Eigen::Vector3d p;
+    char c1 = 0, c2 = 0;
+    if (!(ss >> p.x() >> c1 >> p.y() >> c2 >> p.z()) || c1 != ',' || c2 != ',' || p.norm() < 6.0e6 || p.norm() > 6.5e6)
+      throw UsageError(fmt::format("--base-pos '{}': expected ECEF X,Y,Z in metres on the Earth's surface",
+                                   cfg.input.base_pos));
+    return p;
+  }
+  const Eigen::Vector3d p = in.base->header.approx_pos;
+  if (p.norm() < 6.0e6 || p.norm() > 6.5e6)
+    throw InputError(cfg.input.base, 0, "no usable APPROX POSITION XYZ in the base header: give --base-pos X,Y,Z");
+  return p;
+}
+
+RunStats runRtk(const SolveConfig& cfg, const GnssInputs& in, SolutionWriter& out) {
+  const Eigen::Vector3d base_pos = basePosition(cfg, in);
+  estimator::RtkOptions ro = cfg.rtk;
+  ro.sd.elevation_mask_deg = cfg.elevation_mask_deg;
+  ro.sd.systems_mask = cfg.systemsMask();
+  ro.stochastic.model = gnss::parseStochasticModel(cfg.stochastic);
+  ro.stochastic.cmp_formula = cfg.cmp_formula == "paper" ? gnss::CmpFormula::Paper : gnss::CmpFormula::Rms;
+  estimator::RtkEstimator rtk(ro, in.nav, base_pos);
+  gnss::BaseAligner aligner(in.base->epochs, cfg.pair_tolerance_s, ro.max_age_s);
+  const gnss::SppOptions spp_opt = sppOptionsFor(cfg);
+
+  RunStats st;
+  std::optional<Eigen::Vector3d> prior;
+  if (in.rover.header.approx_pos.norm() > 6.0e6) prior = in.rover.header.approx_pos;
+  Progress progress("rtk", in.rover.epochs.size());
+  for (const auto& epoch : in.rover.epochs) {
+    ++st.epochs;
+    progress.update(st.epochs);
+    const gnss::SppSolution spp = gnss::solveSpp(epoch, in.nav, spp_opt, prior);
+    if (spp.valid) prior = spp.pos;
+    double age = 0.0;
+    const gnss::ObsEpoch* base = aligner.pair(epoch.time, age);
+    SolutionEpoch e;
+    if (base && spp.valid) {
+      const auto r = rtk.process(epoch, *base, age, spp.pos,
+                                 spp.has_velocity ? std::optional<Eigen::Vector3d>(spp.vel) : std::nullopt);
+      st.rejected_obs += static_cast<std::size_t>(r.rejected);
+      if (r.valid) {
+        e.time = r.time;
+        e.quality = static_cast<Quality>(r.quality);
+        e.pos = r.pos;
+        e.pos_cov = r.pos_cov;
+        e.vel = r.vel;
+        e.has_velocity = true;
+        e.num_sats = r.num_sats;
+        e.age_s = r.age_s;
+        e.ratio = r.ratio;
+        e.num_fixed = r.num_fixed;
+        e.gdop = spp.gdop;
+      }
+    }
+    if (e.quality == Quality::None) {
+      if (!spp.valid) continue;
+      e = toSolutionEpoch(spp);
+    }
+    out.write(e);
+    ++st.solutions;
+    ++st.by_quality[static_cast<std::size_t>(e.quality)];
+  }
+  out.finish();
+  return st;
+}
+
+}  // namespace canyon::pipeline

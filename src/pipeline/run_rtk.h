@@ -1,0 +1,18 @@
+#pragma once
+// Causal RTK over the rover epochs: each epoch is paired with the base, solved in the sliding
+// window, and written; epochs without a usable base pair fall back to the SPP solution (Q = 5),
+// so that every epoch with a position is written and flagged.
+#include "pipeline/gnss_inputs.h"
+#include "pipeline/run_stats.h"
+#include "pipeline/solve_config.h"
+#include "solution/writers.h"
+
+namespace canyon::pipeline {
+
+/// Base position: --base-pos X,Y,Z if given, else the base header's APPROX POSITION XYZ.
+/// Throws InputError/UsageError when neither is usable.
+Eigen::Vector3d basePosition(const SolveConfig& cfg, const GnssInputs& in);
+
+RunStats runRtk(const SolveConfig& cfg, const GnssInputs& in, SolutionWriter& out);
+
+}  // namespace canyon::pipeline
