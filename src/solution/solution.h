@@ -14,6 +14,7 @@ namespace canyon {
 /// Solution quality, numbered as RTKLIB's Q column.
 enum class Quality : int { None = 0, Fixed = 1, Float = 2, Sbas = 3, Dgnss = 4, Single = 5, Ppp = 6, DeadReckoning = 7 };
 
+/// "fixed", "float", ... ("none" for an unknown value).
 const char* qualityName(Quality q);
 
 struct SolutionEpoch {
@@ -41,5 +42,13 @@ struct SolutionInfo {
   double elevation_mask_deg = 0.0;
   std::string systems;              ///< e.g. "G,R,E,C,J"
 };
+
+/// Covariance of a position rotated between ECEF and the local ENU frame at geodetic (lat, lon)
+/// in radians: C_enu = R C_ecef R^T with R = rotEcefToEnu(lat, lon).
+Eigen::Matrix3d covEcefToEnu(const Eigen::Matrix3d& cov_ecef, double lat, double lon);
+Eigen::Matrix3d covEnuToEcef(const Eigen::Matrix3d& cov_enu, double lat, double lon);
+
+/// The epoch's position covariance in the ENU frame at its own position, m^2.
+Eigen::Matrix3d enuCovariance(const SolutionEpoch& e);
 
 }  // namespace canyon
