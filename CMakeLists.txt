@@ -25,6 +25,10 @@ find_package(CLI11 CONFIG REQUIRED)
 
 include(cmake/CanyonModule.cmake)
 
+if(CANYON_BUILD_FUZZ)
+  # Instrument the libraries too, so that libFuzzer gets coverage feedback from the readers.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+endif()
 if(CANYON_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

@@ -122,11 +122,14 @@ void RtkEstimator::updateArcs(const gnss::SdEpoch& sd, double dt) {
 
 double RtkEstimator::solve(int max_iterations) {
   ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   so.max_num_iterations = max_iterations;
   so.num_threads = 1;
-  so.function_tolerance = 1e-10;
-  so.parameter_tolerance = 1e-10;
+  // The window starts at the last solution, so the problem is nearly linear: a large initial trust
+  // region lets Levenberg-Marquardt take the Gauss-Newton step at once.
+  so.initial_trust_region_radius = 1e8;
+  so.function_tolerance = 1e-8;
+  so.parameter_tolerance = 1e-8;
   ceres::Solver::Summary sum;
   ceres::Solve(so, &window_.problem(), &sum);
   return sum.final_cost;

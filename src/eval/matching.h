@@ -2,7 +2,7 @@
 // Pairing solution epochs with truth, and the position error of each pair.
 //
 // Matching (matchToTruth): a solution epoch takes the nearest truth epoch within
-// MatchOptions::exact_tol_s (1 ms) as it is; otherwise truth is interpolated linearly in ECEF
+// MatchOptions::exact_tol_s (1.5 ms) as it is; otherwise truth is interpolated linearly in ECEF
 // between the truth epochs either side, if they are no more than max_gap_s (1.5 s) apart.
 // Anything else is unmatched (outside the truth, or in a truth gap). Solution epochs with
 // Quality::None carry no position and are counted apart (no_solution).
@@ -27,7 +27,7 @@
 namespace canyon {
 
 struct MatchOptions {
-  double exact_tol_s = 1e-3;  ///< nearest truth epoch used as is within this, s
+  double exact_tol_s = 1.5e-3;  ///< nearest truth epoch used as is within this, s (1 ms time-tag steering of receivers still matches)
   double max_gap_s = 1.5;     ///< largest truth spacing to interpolate across, s
 };
 
