@@ -1,0 +1,155 @@
+// The command-line contract of docs/cli.md, driven through the built executable: exit codes,
+// messages naming file and line, --strict, --print-config, --summary and the output formats.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <optional>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "common/data_paths.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+  int rc = -1;
+  std::string out;  // stdout and stderr together
+};
+
+CliRun run(const std::string& args) {
+  const std::string cmd = std::string(CANYON_EXE) + " " + args + " 2>&1";
+  CliRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(p);
+  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return r;
+}
+
+fs::path tmpDir() {
+  fs::path d = fs::temp_directory_path() / ("canyon_cli_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+std::string malformed(const std::string& rel) { return std::string(CANYON_SOURCE_DIR) + "/tests/data/malformed/" + rel; }
+
+// A small valid nav + obs pair cut from the GEONET set, or empty when data is missing.
+std::optional<fs::path> geonet() {
+  auto d = canyon::dataRoot(CANYON_SOURCE_DIR);
+  if (!d) return std::nullopt;
+  return *d / "gnss/rtklib_geonet_0759_3040_2005";
+}
+
+}  // namespace
+
+TEST(Cli, UsageErrorsExit2) {
+  EXPECT_EQ(run("").rc, 2);
+  EXPECT_EQ(run("no-such-command").rc, 2);
+  EXPECT_EQ(run("solve --no-such-flag").rc, 2);
+  EXPECT_EQ(run("solve --mode spp").rc, 2);  // no inputs
+  const CliRun r = run("solve --mode spp --rover x.obs --nav y.nav --out out.unknownext");
+  EXPECT_EQ(r.rc, 2) << r.out;
+  EXPECT_EQ(run("solve --mode warp --rover a --nav b --out c.pos").rc, 2);
+  EXPECT_EQ(run("solve --set nosuch.key=1 --print-config").rc, 2);
+  EXPECT_EQ(run("--version").rc, 0);
+  EXPECT_EQ(run("solve --help").rc, 0);
+}
+
+TEST(Cli, PrintConfigListsEveryKeyWithUnits) {
+  const CliRun r = run("solve --preset pedestrian --set gnss.elevation_mask_deg=12.5 --print-config");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("elevation_mask_deg: 12.5"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("[deg]"), std::string::npos);
+  EXPECT_NE(r.out.find("preset: pedestrian"), std::string::npos);
+  EXPECT_NE(r.out.find("max_speed_mps: 8"), std::string::npos);  // the preset's value shows
+  // A config file is applied, and a flag wins over it.
+  const fs::path d = tmpDir();
+  std::ofstream(d / "c.yaml") << "gnss:\n  elevation_mask_deg: 20\n  systems: [G, E]\n";
+  const CliRun f = run("solve --config " + (d / "c.yaml").string() + " --elevation-mask 7 --print-config");
+  ASSERT_EQ(f.rc, 0) << f.out;
+  EXPECT_NE(f.out.find("elevation_mask_deg: 7"), std::string::npos) << f.out;
+  EXPECT_NE(f.out.find("systems: \"G,E\""), std::string::npos) << f.out;
+  std::ofstream(d / "bad.yaml") << "gnss:\n  elevaton_mask_deg: 20\n";
+  const CliRun b = run("solve --config " + (d / "bad.yaml").string() + " --print-config");
+  EXPECT_EQ(b.rc, 3) << b.out;
+  EXPECT_NE(b.out.find("elevaton_mask_deg"), std::string::npos);
+}
+
+TEST(Cli, UnusableInputExits3NamingFileAndLine) {
+  const auto g = geonet();
+  const std::string nav = g ? (*g / "07590920.05n").string() : malformed("nav/empty.nav");
+  for (const char* f : {"obs/empty.obs", "obs/binary_junk.obs", "obs/header_only_no_end.obs"}) {
+    const CliRun r = run("solve --mode spp --rover " + malformed(f) + " --nav " + nav + " --out /tmp/canyon_cli.pos");
+    EXPECT_EQ(r.rc, 3) << f << ": " << r.out;
+    EXPECT_NE(r.out.find(malformed(f)), std::string::npos) << r.out;
+  }
+  const CliRun m = run("solve --mode spp --rover " + malformed("obs/empty.obs") + " --nav /nonexistent.nav --out /tmp/x.pos");
+  EXPECT_EQ(m.rc, 3) << m.out;
+}
+
+TEST(Cli, DamagedEpochIsAWarningAndStrictMakesItExit3) {
+  const auto g = geonet();
+  if (!g) GTEST_SKIP() << "skipped: data not found";
+  // Damage one epoch of a real file: garbage in a pseudorange field of the 5th epoch.
+  std::ifstream in(*g / "07590920.05o");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const std::size_t at = text.find(" 05  4  2  0  2  0.0000000");
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t line2 = text.find('\n', at) + 1;
+  text.replace(line2 + 2, 8, "XX#?.@!~");
+  const fs::path d = tmpDir();
+  std::ofstream(d / "damaged.05o") << text;
+  const std::string base = "solve --mode spp --rover " + (d / "damaged.05o").string() + " --nav " +
+                           (*g / "07590920.05n").string() + " --out " + (d / "o.pos").string();
+  const CliRun ok = run(base + " --summary " + (d / "s.json").string());
+  EXPECT_EQ(ok.rc, 0) << ok.out;
+  EXPECT_NE(ok.out.find("warning"), std::string::npos) << ok.out;
+  EXPECT_NE(ok.out.find("damaged.05o:"), std::string::npos) << ok.out;
+  EXPECT_NE(ok.out.find("119 solutions"), std::string::npos) << ok.out;  // 120 epochs, one damaged
+  std::ifstream js(d / "s.json");
+  std::stringstream j;
+  j << js.rdbuf();
+  EXPECT_NE(j.str().find("\"warnings\": 1"), std::string::npos) << j.str();
+  EXPECT_NE(j.str().find("\"gnss.elevation_mask_deg\": \"10\""), std::string::npos) << j.str();
+  const CliRun strict = run(base + " --strict");
+  EXPECT_EQ(strict.rc, 3) << strict.out;
+  EXPECT_NE(strict.out.find("damaged.05o:"), std::string::npos) << strict.out;
+}
+
+TEST(Cli, SolveWritesEveryFormatAndEvalReadsThem) {
+  const auto g = geonet();
+  if (!g) GTEST_SKIP() << "skipped: data not found";
+  const fs::path d = tmpDir();
+  const std::string in = "--rover " + (*g / "07590920.05o").string() + " --nav " + (*g / "07590920.05n").string();
+  for (const char* ext : {"pos", "csv", "nmea", "tum"}) {
+    const CliRun r = run("solve --mode spp " + in + " --out " + (d / (std::string("o.") + ext)).string());
+    ASSERT_EQ(r.rc, 0) << r.out;
+    EXPECT_GT(fs::file_size(d / (std::string("o.") + ext)), 1000u) << ext;
+  }
+  // The header position of 0759 is within tens of metres of the truth: SPP must agree with it.
+  const CliRun e = run("eval --truth " + (d / "o.pos").string() + " --solution " + (d / "o.csv").string() + " --json " +
+                    (d / "m.json").string());
+  ASSERT_EQ(e.rc, 0) << e.out;
+  EXPECT_NE(e.out.find("120 matched"), std::string::npos) << e.out;
+  EXPECT_TRUE(fs::exists(d / "m.json"));
+  const CliRun rtk = run("solve --mode rtk " + in + " --base " + (*g / "30400920.05o").string() + " --out " +
+                      (d / "r.pos").string());
+  ASSERT_EQ(rtk.rc, 0) << rtk.out;
+  EXPECT_NE(rtk.out.find("fix rate"), std::string::npos);
+  EXPECT_EQ(run("eval --truth-point 35.16,139.61,70 --solution " + (d / "r.pos").string()).rc, 0);
+  EXPECT_EQ(run("eval --truth-point 95,139.61,70 --solution " + (d / "r.pos").string()).rc, 2);
+  EXPECT_EQ(run("eval --truth " + malformed("trajectory/empty.pos") + " --solution " + (d / "r.pos").string()).rc, 3);
+}
