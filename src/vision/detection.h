@@ -23,7 +23,8 @@ struct DetectionResult {
   /// CV_8U, image size. 0: no dynamic-class object; k > 0: inside the region of detection k-1
   /// (255 for segmenter pixels without an instance).
   cv::Mat mask;
-  double forward_ms = 0.0;  ///< network forward time
+  double forward_ms = 0.0;  ///< network forward time (summed over the tiles of a tiled segmenter)
+  double total_ms = 0.0;    ///< whole detect() call: preprocessing, forward, decoding, NMS, mask
 };
 
 }  // namespace canyon::vision
