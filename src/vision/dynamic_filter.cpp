@@ -1,0 +1,252 @@
+#include "vision/dynamic_filter.h"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+
+namespace canyon::vision {
+namespace {
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const auto k = static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+cv::Point2d cvPt(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
+
+Eigen::Vector2d applyH(const Eigen::Matrix3d& H, const Eigen::Vector2d& x) {
+  const Eigen::Vector3d y = H * x.homogeneous();
+  return y.head<2>() / y.z();
+}
+
+}  // namespace
+
+const char* toString(FeatureClass c) {
+  switch (c) {
+    case FeatureClass::kNew: return "new";
+    case FeatureClass::kStatic: return "static";
+    case FeatureClass::kCandidateKept: return "candidate-kept";
+    case FeatureClass::kDynamic: return "dynamic";
+    case FeatureClass::kOutlier: return "outlier";
+    case FeatureClass::kUnverified: return "unverified";
+  }
+  return "?";
+}
+
+const char* toString(MotionModel m) {
+  switch (m) {
+    case MotionModel::kNone: return "none";
+    case MotionModel::kZeroFlow: return "zero-flow";
+    case MotionModel::kHomography: return "homography";
+    case MotionModel::kEpipolar: return "epipolar";
+  }
+  return "?";
+}
+
+std::string FeatureDecision::reason() const {
+  std::string s = toString(cls);
+  const char* test = motion_test == MotionTest::kFlow           ? "flow"
+                     : motion_test == MotionTest::kReprojection ? "reprojection"
+                     : motion_test == MotionTest::kCheirality   ? "cheirality"
+                                                                : nullptr;
+  if (!std::isnan(epipolar_px)) s += fmt::format(": epipolar {:.2f} px{}", epipolar_px, epipolar_failed ? " (failed)" : "");
+  if (test && motion_test == MotionTest::kCheirality) {
+    s += fmt::format("{} cheirality Z0 {:.1f}{}", std::isnan(epipolar_px) ? ":" : ",", depth0_m,
+                     motion_failed ? " (failed)" : "");
+  } else if (test) {
+    s += fmt::format("{} {} {:.2f} px, limit {:.2f}{}", std::isnan(epipolar_px) ? ":" : ",", test, motion_px,
+                     motion_limit_px, motion_failed ? " (failed)" : "");
+  }
+  return s;
+}
+
+int FilterResult::count(FeatureClass c) const {
+  return static_cast<int>(std::count_if(decisions.begin(), decisions.end(),
+                                        [c](const FeatureDecision& d) { return d.cls == c; }));
+}
+
+DynamicFilter::DynamicFilter(const CameraModel& camera, DynamicFilterOptions options)
+    : fx_(camera.fx()), fy_(camera.fy()), cx_(camera.cx()), cy_(camera.cy()), options_(options) {}
+
+Eigen::Vector2d DynamicFilter::toPx(const Eigen::Vector2d& xn) const {
+  return {fx_ * xn.x() + cx_, fy_ * xn.y() + cy_};
+}
+
+namespace {
+void classify(FeatureDecision& d) {
+  const bool failed = d.epipolar_failed || d.motion_failed;
+  if (d.region) d.cls = failed ? FeatureClass::kDynamic : FeatureClass::kCandidateKept;
+  else d.cls = failed ? FeatureClass::kOutlier : FeatureClass::kStatic;
+}
+}  // namespace
+
+FilterResult DynamicFilter::apply(const std::vector<FilterFeature>& in) const {
+  FilterResult r;
+  r.decisions.resize(in.size());
+  std::vector<std::size_t> stat;
+  std::vector<double> flow;
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    r.decisions[i].id = in[i].id;
+    r.decisions[i].region = in[i].region;
+    r.decisions[i].cls = in[i].has_prev ? FeatureClass::kUnverified : FeatureClass::kNew;
+    if (in[i].has_prev && in[i].region == 0) {
+      stat.push_back(i);
+      flow.push_back((toPx(in[i].xn_cur) - toPx(in[i].xn_prev)).norm());
+    }
+  }
+  r.static_count = static_cast<int>(stat.size());
+  if (r.static_count < options_.min_static) return r;
+  r.median_static_flow_px = quantile(flow, 0.5);
+  if (r.median_static_flow_px < options_.zero_flow_px) {
+    r.model = MotionModel::kZeroFlow;
+    testFlow(in, r);
+    return r;
+  }
+  std::vector<cv::Point2d> a, b;
+  for (std::size_t i : stat) {
+    a.push_back(cvPt(toPx(in[i].xn_prev)));
+    b.push_back(cvPt(toPx(in[i].xn_cur)));
+  }
+  const cv::Mat Hcv = cv::findHomography(a, b, cv::RANSAC, options_.ransac_threshold_px, cv::noArray(), 2000,
+                                         options_.ransac_confidence);
+  if (!Hcv.empty()) {
+    Eigen::Matrix3d H;
+    cv::cv2eigen(Hcv, H);
+    std::vector<double> res;
+    for (std::size_t i : stat) res.push_back((applyH(H, toPx(in[i].xn_prev)) - toPx(in[i].xn_cur)).norm());
+    if (quantile(res, options_.degenerate_quantile) < options_.degenerate_parallax_px) {
+      r.model = MotionModel::kHomography;
+      r.H = H;
+      testFlow(in, r);
+      return r;
+    }
+  }
+  testEpipolar(in, stat, r);
+  return r;
+}
+
+void DynamicFilter::testFlow(const std::vector<FilterFeature>& in, FilterResult& r) const {
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    if (!in[i].has_prev) continue;
+    FeatureDecision& d = r.decisions[i];
+    d.motion_test = MotionTest::kFlow;
+    d.motion_px = (applyH(r.H, toPx(in[i].xn_prev)) - toPx(in[i].xn_cur)).norm();
+    d.motion_limit_px = options_.motion_threshold_px * (d.region ? 1.0 : options_.outlier_threshold_scale);
+    d.motion_failed = d.motion_px > d.motion_limit_px;
+    classify(d);
+  }
+}
+
+void DynamicFilter::testEpipolar(const std::vector<FilterFeature>& in, const std::vector<std::size_t>& stat,
+                                 FilterResult& r) const {
+  const double f = 0.5 * (fx_ + fy_);
+  std::vector<cv::Point2d> na, nb;
+  for (std::size_t i : stat) {
+    na.push_back(cvPt(in[i].xn_prev));
+    nb.push_back(cvPt(in[i].xn_cur));
+  }
+  // The calibrated form of F: E by 5-point RANSAC (5 DOF rather than F's 7, so it does not
+  // bend to the noise of one image part), with local optimisation of the consensus set.
+  const cv::Mat I3 = cv::Mat::eye(3, 3, CV_64F);
+  std::vector<uchar> inl;
+  cv::Mat Ecv = cv::findEssentialMat(na, nb, I3, cv::USAC_ACCURATE, options_.ransac_confidence,
+                                     options_.ransac_threshold_px / f, 1000, inl);
+  if (Ecv.rows < 3 || Ecv.cols != 3 || inl.size() != stat.size()) return;  // all stay kUnverified
+  Ecv = Ecv.rowRange(0, 3).clone();
+  r.f_inliers = static_cast<int>(std::count(inl.begin(), inl.end(), uchar{1}));
+  if (r.f_inliers < options_.min_static) return;
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity(), E;
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  cv::cv2eigen(Ecv, E);
+  bool have_motion = false;
+  {
+    cv::Mat Rcv, tcv;
+    std::vector<uchar> pose_mask = inl;
+    if (cv::recoverPose(Ecv, na, nb, I3, Rcv, tcv, pose_mask) > 0) {
+      cv::cv2eigen(Rcv, R);
+      cv::cv2eigen(tcv, t);
+      have_motion = true;
+    }
+  }
+
+  // Metric camera motion from the static inliers with stereo points; it then also gives the
+  // epipolar geometry, E = [t]x R, tied down by the depths as well.
+  std::vector<cv::Point3d> obj;
+  std::vector<cv::Point2d> img;
+  for (std::size_t k = 0; k < stat.size(); ++k) {
+    const FilterFeature& s = in[stat[k]];
+    if (!inl[k] || !s.p_prev_c) continue;
+    obj.emplace_back(s.p_prev_c->x(), s.p_prev_c->y(), s.p_prev_c->z());
+    img.push_back(cvPt(s.xn_cur));
+  }
+  if (static_cast<int>(obj.size()) >= options_.min_pnp) {
+    cv::Mat rvec, tvec;
+    std::vector<int> pnp_inl;
+    const bool ok = cv::solvePnPRansac(obj, img, I3, cv::noArray(), rvec, tvec, false, 200,
+                                       static_cast<float>(options_.ransac_threshold_px / f), options_.ransac_confidence,
+                                       pnp_inl, cv::SOLVEPNP_ITERATIVE);
+    if (ok && 2 * pnp_inl.size() >= obj.size() && static_cast<int>(pnp_inl.size()) >= options_.min_pnp) {
+      cv::Mat Rcv;
+      cv::Rodrigues(rvec, Rcv);
+      cv::cv2eigen(Rcv, R);
+      cv::cv2eigen(tvec, t);
+      r.pnp_ok = have_motion = true;
+      r.pnp_inliers = static_cast<int>(pnp_inl.size());
+      r.T_c1_c0.linear() = R;
+      r.T_c1_c0.translation() = t;
+      Eigen::Matrix3d tx;
+      tx << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
+      E = tx * R;
+    }
+  }
+  r.model = MotionModel::kEpipolar;
+  Eigen::Matrix3d Kinv;
+  Kinv << 1.0 / fx_, 0, -cx_ / fx_, 0, 1.0 / fy_, -cy_ / fy_, 0, 0, 1;
+  r.F = Kinv.transpose() * E * Kinv;
+
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const FilterFeature& q = in[i];
+    if (!q.has_prev) continue;
+    FeatureDecision& d = r.decisions[i];
+    const double scale = d.region ? 1.0 : options_.outlier_threshold_scale;
+    const Eigen::Vector2d x0 = toPx(q.xn_prev), x1 = toPx(q.xn_cur);
+    const Eigen::Vector3d l = r.F * x0.homogeneous();
+    d.epipolar_px = std::abs(x1.homogeneous().dot(l)) / std::max(1e-12, l.head<2>().norm());
+    d.epipolar_failed = d.epipolar_px > options_.epipolar_threshold_px * scale;
+
+    if (r.pnp_ok && q.p_prev_c && q.p_prev_c->z() > 0.0) {
+      const Eigen::Vector3d p1 = R * *q.p_prev_c + t;
+      // The same ray one sigma deeper: how far depth noise alone moves the prediction.
+      const double z0 = q.p_prev_c->z();
+      const Eigen::Vector3d p1s = R * (*q.p_prev_c * ((z0 + q.depth_sigma_m) / z0)) + t;
+      if (p1.z() > 0.0 && p1s.z() > 0.0) {
+        const Eigen::Vector2d u = toPx(p1.head<2>() / p1.z()), us = toPx(p1s.head<2>() / p1s.z());
+        d.motion_test = MotionTest::kReprojection;
+        d.motion_px = (u - x1).norm();
+        d.motion_limit_px = options_.reprojection_threshold_px * scale + 2.0 * (us - u).norm();
+        d.motion_failed = d.motion_px > d.motion_limit_px;
+      }
+    }
+    if (d.motion_test == MotionTest::kNone && have_motion) {
+      const Eigen::Vector3d b1 = q.xn_cur.homogeneous(), d0 = R * q.xn_prev.homogeneous();
+      const double parallax = std::acos(std::clamp(b1.normalized().dot(d0.normalized()), -1.0, 1.0));
+      if (f * parallax >= options_.min_cheirality_parallax_px) {
+        // Z1 b1 - Z0 d0 = t, least squares in (Z1, Z0).
+        Eigen::Matrix<double, 3, 2> A;
+        A.col(0) = b1;
+        A.col(1) = -d0;
+        const Eigen::Vector2d z = A.colPivHouseholderQr().solve(t);
+        d.motion_test = MotionTest::kCheirality;
+        d.depth0_m = z.y();
+        d.motion_failed = z.x() <= 0.0 || z.y() <= 0.0;
+      }
+    }
+    classify(d);
+  }
+}
+
+}  // namespace canyon::vision

@@ -1,0 +1,155 @@
+#pragma once
+// Dynamic-feature rejection by semantic mask and dual geometric validation, after Li et al.,
+// Remote Sensing 2025, 17(8), 1371 (YOLO mask + epipolar distance + motion consistency).
+//
+// Input: the features of one frame with their previous position (undistorted, left camera),
+// the label of the dynamic-object mask under them and, where stereo gave one, their 3-D point
+// in the previous camera frame. A feature with a nonzero label is a CANDIDATE (it lies on a
+// dynamic-class object, which may or may not move: a parked car should keep its features).
+//
+// 1. Static set S: features with a previous position and label 0. Every camera-motion model
+//    below is estimated from S only, so moving objects cannot bias it.
+// 2. Model choice (degeneracy of F). With x0, x1 the undistorted pixels of a feature in the
+//    previous and current frame:
+//    a. kZeroFlow: median_S |x1 - x0| < zero_flow_px: the camera is still. F is undefined
+//       (every skew-symmetric F satisfies x^T F x = 0), so motion consistency becomes the
+//       flow-magnitude test r = |x1 - x0|, and there is no epipolar test.
+//    b. kHomography: a RANSAC homography H fits S to within degenerate_parallax_px at the
+//       degenerate_quantile of residuals: the camera rotated without measurable translation
+//       (x1 ~ K R K^-1 x0 for all depths) and F is again undetermined. r = |x1 - H x0|.
+//    c. kEpipolar: otherwise the epipolar geometry is estimated by RANSAC on S and both tests
+//       run. The camera is calibrated, so F is taken in its calibrated form F = K^-T E K^-1,
+//       E from 5-point RANSAC with local optimisation (5 DOF instead of F's 7: a free F bends
+//       to the noise of the image part it is fitted on and misjudges the rest, e.g. a parked
+//       car beside the road), and where PnP below gives the metric motion, E = [t]x R from it:
+//       - epipolar distance  d = |x1^T F x0| / sqrt((F x0)_1^2 + (F x0)_2^2)   (px, image 1);
+//         a static point lies on its epipolar line, so d > epipolar_threshold_px means motion
+//         across the line. Blind to motion ALONG the line (e.g. a car ahead in the same lane),
+//         which is what the second test is for:
+//       - motion consistency by reprojection: the metric camera motion (R, t) = T_c1_c0 comes
+//         from PnP-RANSAC on the static F-inliers with stereo points P0 (previous frame) and
+//         their current observations. A static candidate must reappear at
+//         x1_hat = pi(R P0 + t); r = f |x1 - x1_hat| (px). The allowance grows with the stereo
+//         depth noise: tau = reprojection_threshold_px + 2 |x1_hat(Z0 + sigma_Z) - x1_hat(Z0)|.
+//       - without a stereo point (or no PnP), the F-consistent cheirality test: decompose
+//         E into (R, t) (or take the PnP motion) and triangulate Z1 x1 = Z0 R x0 + t; a static
+//         point has Z0 > 0 and Z1 > 0. Decided only where the parallax angle between x1 and
+//         R x0 exceeds min_cheirality_parallax_px / f; otherwise the test abstains.
+// 3. Decision. A candidate failing either test is kDynamic; passing both, kCandidateKept. A
+//    feature outside every region failing either test, at thresholds outlier_threshold_scale
+//    times looser (its prior is static), is kOutlier (a bad track or an undetected mover).
+//    Features without a previous position are kNew; with fewer than min_static static features
+//    no model is built and everything with a previous position is kUnverified.
+// Every decision keeps the residuals and the test that failed, for evaluation.
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "vision/camera_model.h"
+
+namespace canyon::vision {
+
+struct DynamicFilterOptions {
+  double epipolar_threshold_px = 1.0;      ///< candidates beyond are dynamic, px
+  double reprojection_threshold_px = 2.0;  ///< PnP-model motion test for candidates, px
+  double motion_threshold_px = 1.25;       ///< zero-flow / homography residual for candidates, px
+                                           ///< (KLT noise is 0.1-0.3 px; 1.25 balanced precision
+                                           ///< and recall on vtest.avi, docs/vision.md)
+  double outlier_threshold_scale = 1.5;    ///< thresholds for features outside regions, factor
+  double ransac_threshold_px = 1.0;        ///< RANSAC inlier distance for F, H and PnP, px
+  double ransac_confidence = 0.995;
+  double zero_flow_px = 0.3;               ///< median static flow below: camera still, px
+  double degenerate_parallax_px = 1.0;     ///< homography residual at the quantile below, px
+  double degenerate_quantile = 0.7;
+  double min_cheirality_parallax_px = 2.0; ///< cheirality test abstains below, px
+  int min_static = 12;                     ///< static features needed to build a model
+  int min_pnp = 10;                        ///< static stereo features needed for PnP
+};
+
+enum class FeatureClass : uint8_t {
+  kNew,            ///< first observation: no flow to test
+  kStatic,         ///< outside every region, consistent with the camera motion
+  kCandidateKept,  ///< inside a region, passed both tests (a parked car, a standing person)
+  kDynamic,        ///< inside a region, failed a test: confirmed dynamic
+  kOutlier,        ///< outside every region, failed a test
+  kUnverified,     ///< no camera-motion model this frame (too few static features)
+};
+
+enum class MotionModel : uint8_t { kNone, kZeroFlow, kHomography, kEpipolar };
+
+enum class MotionTest : uint8_t {
+  kNone,          ///< not run
+  kFlow,          ///< |x1 - H x0| with H = I (zero flow) or the fitted homography
+  kReprojection,  ///< against pi(R P0 + t) from PnP and the stereo point
+  kCheirality,    ///< sign of the depths triangulated with (R, t)
+};
+
+struct FilterFeature {
+  uint64_t id = 0;
+  bool has_prev = false;
+  Eigen::Vector2d xn_prev = Eigen::Vector2d::Zero();  ///< undistorted normalised, previous frame
+  Eigen::Vector2d xn_cur = Eigen::Vector2d::Zero();   ///< undistorted normalised, current frame
+  uint8_t region = 0;                                  ///< mask label at the current pixel
+  std::optional<Eigen::Vector3d> p_prev_c;             ///< stereo point, previous camera frame, m
+  double depth_sigma_m = 0.0;                          ///< its depth standard deviation, m
+};
+
+struct FeatureDecision {
+  uint64_t id = 0;
+  FeatureClass cls = FeatureClass::kNew;
+  uint8_t region = 0;
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  double epipolar_px = kNaN;        ///< distance to the epipolar line (kEpipolar model)
+  double motion_px = kNaN;          ///< motion-consistency residual (flow / reprojection), px
+  double motion_limit_px = kNaN;    ///< the threshold it was compared with, px
+  double depth0_m = kNaN;           ///< cheirality: triangulated depth in the previous frame
+  MotionTest motion_test = MotionTest::kNone;
+  bool epipolar_failed = false;
+  bool motion_failed = false;
+  /// e.g. "dynamic: epipolar 3.2 px > 1.0" or "kept candidate: epipolar 0.3, reprojection 0.8".
+  std::string reason() const;
+};
+
+struct FilterResult {
+  MotionModel model = MotionModel::kNone;
+  int static_count = 0;               ///< |S|
+  double median_static_flow_px = 0.0;
+  int f_inliers = 0;                  ///< RANSAC inliers of E/F among S (kEpipolar)
+  bool pnp_ok = false;
+  int pnp_inliers = 0;
+  Eigen::Matrix3d F = Eigen::Matrix3d::Zero();      ///< undistorted pixels, x1^T F x0 = 0
+  Eigen::Matrix3d H = Eigen::Matrix3d::Identity();  ///< undistorted pixels, x1 ~ H x0
+  Eigen::Isometry3d T_c1_c0 = Eigen::Isometry3d::Identity();  ///< PnP camera motion, m
+  std::vector<FeatureDecision> decisions;           ///< same order as the input
+  int count(FeatureClass c) const;
+};
+
+class DynamicFilter {
+ public:
+  /// Uses the camera's K to express residuals in pixels; features come undistorted.
+  explicit DynamicFilter(const CameraModel& camera, DynamicFilterOptions options = {});
+  FilterResult apply(const std::vector<FilterFeature>& features) const;
+  const DynamicFilterOptions& options() const { return options_; }
+
+ private:
+  Eigen::Vector2d toPx(const Eigen::Vector2d& xn) const;
+  void testFlow(const std::vector<FilterFeature>& in, FilterResult& r) const;
+  void testEpipolar(const std::vector<FilterFeature>& in, const std::vector<std::size_t>& stat,
+                    FilterResult& r) const;
+
+  double fx_, fy_, cx_, cy_;
+  DynamicFilterOptions options_;
+};
+
+const char* toString(FeatureClass c);
+const char* toString(MotionModel m);
+/// Usable for estimation: kStatic and kCandidateKept.
+inline bool usable(FeatureClass c) { return c == FeatureClass::kStatic || c == FeatureClass::kCandidateKept; }
+
+}  // namespace canyon::vision

@@ -1,0 +1,233 @@
+#include "vision/frontend.h"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+#include "common/diagnostics.h"
+#include "config/calibration_yaml.h"
+
+namespace canyon::vision {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+uint8_t labelAt(const cv::Mat& mask, const cv::Point2f& p) {
+  if (mask.empty()) return 0;
+  const int x = std::clamp(static_cast<int>(std::lround(p.x)), 0, mask.cols - 1);
+  const int y = std::clamp(static_cast<int>(std::lround(p.y)), 0, mask.rows - 1);
+  return mask.at<uchar>(y, x);
+}
+
+}  // namespace
+
+const char* toString(MaskSource s) {
+  switch (s) {
+    case MaskSource::kNone: return "none";
+    case MaskSource::kGiven: return "given";
+    case MaskSource::kProvider: return "provider";
+    case MaskSource::kPropagated: return "propagated";
+  }
+  return "?";
+}
+
+int FrontendFrame::count(FeatureClass c) const {
+  return static_cast<int>(std::count_if(features.begin(), features.end(),
+                                        [c](const FrameFeature& f) { return f.decision.cls == c; }));
+}
+
+Frontend::Frontend(CameraModel left, std::optional<CameraModel> right, const Eigen::Isometry3d& T_c0_c1,
+                   FrontendOptions options)
+    : left_(left), options_(options), tracker_(left, options.tracker), keyframes_(options.keyframe),
+      filter_(left, options.filter), propagator_(options.propagation) {
+  if (right) stereo_.emplace(left, *right, T_c0_c1, options.stereo);
+}
+
+Frontend Frontend::fromCalibration(const Calibration& calib, FrontendOptions options) {
+  if (calib.cameras.empty()) throw std::invalid_argument("calibration has no camera");
+  const CameraCalibration& c0 = calib.cameras[0];
+  std::optional<CameraModel> right;
+  Eigen::Isometry3d T_c0_c1 = Eigen::Isometry3d::Identity();
+  if (calib.cameras.size() > 1) {
+    right = CameraModel::fromCalibration(calib.cameras[1]);
+    T_c0_c1 = c0.T_b_c.inverse() * calib.cameras[1].T_b_c;
+  }
+  return Frontend(CameraModel::fromCalibration(c0), right, T_c0_c1, options);
+}
+
+Frontend Frontend::fromCalibrationFile(const std::string& calib_yaml, FrontendOptions options) {
+  const Calibration calib = config::readCalibration(calib_yaml);
+  if (calib.cameras.empty()) throw InputError(calib_yaml, 0, "calibration lists no camera");
+  try {
+    return fromCalibration(calib, options);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(calib_yaml, 0, e.what());
+  }
+}
+
+void Frontend::reset() {
+  tracker_.reset();
+  keyframes_.reset();
+  propagator_ = MaskPropagator(options_.propagation);
+  prev_.clear();
+  dynamic_age_.clear();
+  moving_.clear();
+  last_mask_.release();
+  R_ck_kf_.reset();
+}
+
+FrontendFrame Frontend::process(const StereoFrame& frame, const cv::Mat& mask,
+                                const std::optional<Eigen::Matrix3d>& R_c1_c0) {
+  const auto t_start = Clock::now();
+  FrontendFrame out;
+  out.stamp_ns = frame.stamp_ns;
+  out.index = frame.index;
+  if (!mask.empty() && (mask.size() != frame.left.size() || mask.type() != CV_8UC1)) {
+    throw std::invalid_argument("dynamic-object mask must be CV_8UC1 of the image size");
+  }
+
+  // 1-3: tracking, new features, keyframe.
+  tracker_.trackExisting(frame.left, R_c1_c0);
+  cv::Mat detect_mask;
+  if (!options_.detect_in_regions && !last_mask_.empty()) detect_mask = last_mask_ == 0;  // last frame's regions
+  tracker_.replenish(detect_mask);
+  out.tracker = tracker_.stats();
+  const std::vector<Track>& tracks = tracker_.tracks();
+  // Gyro rotation since the keyframe, while every frame since has one.
+  if (R_c1_c0 && R_ck_kf_) R_ck_kf_ = *R_c1_c0 * *R_ck_kf_;
+  else R_ck_kf_.reset();
+  out.keyframe = keyframes_.update(frame.stamp_ns, tracks, left_.fy(), R_ck_kf_);
+  if (out.keyframe.keyframe) R_ck_kf_ = Eigen::Matrix3d::Identity();
+  out.timing.track_ms = msSince(t_start);
+
+  // 4: the mask of this frame.
+  const auto t_mask = Clock::now();
+  std::vector<MaskAnchor> anchors;
+  anchors.reserve(tracks.size());
+  for (const Track& t : tracks) anchors.push_back({t.id, t.px});
+  bool fresh = false;
+  if (!mask.empty()) {
+    out.mask = mask;
+    out.mask_source = MaskSource::kGiven;
+    fresh = true;
+  } else if (out.keyframe.keyframe && provider_) {
+    if (std::optional<cv::Mat> m = provider_(frame); m && !m->empty()) {
+      if (m->size() != frame.left.size() || m->type() != CV_8UC1) {
+        throw std::invalid_argument("mask provider returned a mask of the wrong size or type");
+      }
+      out.mask = *m;
+      out.mask_source = MaskSource::kProvider;
+      fresh = true;
+    }
+  }
+  if (fresh && options_.mask_margin_px > 0) {  // max filter: each region grows by the margin
+    const int k = 2 * options_.mask_margin_px + 1;
+    cv::Mat grown;
+    cv::dilate(out.mask, grown, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)));
+    out.mask = grown;
+  }
+  if (!fresh && !propagator_.empty()) {
+    out.mask = propagator_.propagate(anchors, moving_);
+    out.mask_source = MaskSource::kPropagated;
+  }
+  out.timing.mask_ms = msSince(t_mask);
+
+  // 5: stereo, started at last frame's right position moved by the left flow.
+  const auto t_stereo = Clock::now();
+  std::vector<StereoMatch> matches;
+  if (stereo_ && !frame.right.empty()) {
+    std::vector<cv::Point2f> px, guess;
+    px.reserve(tracks.size());
+    guess.reserve(tracks.size());
+    for (const Track& t : tracks) {
+      px.push_back(t.px);
+      const auto it = prev_.find(t.id);
+      guess.push_back(it != prev_.end() && it->second.has_right ? it->second.px_right + (t.px - t.prev_px) : t.px);
+    }
+    matches = stereo_->match(tracker_.pyramid(), frame.right, px, &guess);
+  }
+  out.timing.stereo_ms = msSince(t_stereo);
+
+  // 6: dynamic filter.
+  const auto t_filter = Clock::now();
+  std::vector<FilterFeature> in(tracks.size());
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    const Track& t = tracks[i];
+    FilterFeature& f = in[i];
+    f.id = t.id;
+    f.xn_cur = t.xn;
+    f.region = labelAt(out.mask, t.px);
+    if (const auto it = prev_.find(t.id); it != prev_.end() && t.length > 1) {
+      f.has_prev = true;
+      f.xn_prev = left_.pixelToNormalized({t.prev_px.x, t.prev_px.y});
+      if (it->second.has_point) {
+        f.p_prev_c = it->second.p_c;
+        f.depth_sigma_m = it->second.depth_sigma_m;
+      }
+    }
+  }
+  const FilterResult fr = filter_.apply(in);
+  out.model = fr.model;
+  out.pnp_ok = fr.pnp_ok;
+  out.T_c1_c0 = fr.T_c1_c0;
+
+  // 7: output and bookkeeping for the next frame.
+  std::unordered_map<uint64_t, PrevObs> next_prev;
+  std::unordered_map<uint64_t, int> next_age;
+  std::unordered_set<uint64_t> next_moving;
+  std::vector<uint64_t> drop;
+  out.features.resize(tracks.size());
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    const Track& t = tracks[i];
+    FrameFeature& o = out.features[i];
+    o.id = t.id;
+    o.track_length = t.length;
+    o.px_left = t.px;
+    o.xn_left = t.xn;
+    o.flow_px = t.px - t.prev_px;
+    o.region = in[i].region;
+    o.decision = fr.decisions[i];
+    PrevObs p;
+    if (i < matches.size() && matches[i].valid) {
+      const StereoMatch& m = matches[i];
+      o.has_right = true;
+      o.px_right = m.px_right;
+      o.xn_right = m.xn_right;
+      o.depth_m = m.depth_m;
+      o.depth_sigma_m = m.depth_sigma_m;
+      o.p_c = m.p_c0;
+      ++out.stereo_matches;
+      p = {m.px_right, true, m.p_c0, m.depth_sigma_m, true};
+    }
+    const FeatureDecision& d = o.decision;
+    if (d.cls == FeatureClass::kDynamic) {
+      next_age[t.id] = 0;
+    } else if (const auto a = dynamic_age_.find(t.id); a != dynamic_age_.end()) {
+      const int age = a->second + 1;
+      if (d.cls == FeatureClass::kCandidateKept && age <= options_.dynamic_hold_frames) {
+        o.decision.cls = FeatureClass::kDynamic;
+        o.held = true;
+      }
+      if (age <= options_.dynamic_hold_frames) next_age[t.id] = age;
+    }
+    if (d.epipolar_failed || d.motion_failed || o.held) next_moving.insert(t.id);
+    const bool gone = (options_.drop_outliers && o.decision.cls == FeatureClass::kOutlier) ||
+                      (options_.drop_dynamic && o.decision.cls == FeatureClass::kDynamic);
+    if (gone) drop.push_back(t.id);
+    else next_prev.emplace(t.id, p);
+  }
+  if (fresh) propagator_.reset(out.mask, anchors);
+  last_mask_ = out.mask;
+  tracker_.drop(drop);
+  prev_ = std::move(next_prev);
+  dynamic_age_ = std::move(next_age);
+  moving_ = std::move(next_moving);
+  out.timing.filter_ms = msSince(t_filter);
+  out.timing.total_ms = msSince(t_start);
+  return out;
+}
+
+}  // namespace canyon::vision

@@ -1,0 +1,158 @@
+#pragma once
+// The vision front-end stage: one stereo frame in, the frame's tracked features out.
+//
+// Per frame, in this order (each step is its own class, see the headers):
+//  1. FeatureTracker::trackExisting  KLT from the previous left image (gyro-predicted start
+//                                    when R_c1_c0 is given), forward-backward check;
+//  2. FeatureTracker::replenish      new corners in thin grid cells;
+//  3. KeyframeSelector               parallax / track count / time;
+//  4. the dynamic-object mask        the caller's mask for this frame if given; else, on a
+//                                    keyframe, the MaskProvider's (the detector, run
+//                                    synchronously in sequential mode); else the last mask
+//                                    carried on by MaskPropagator;
+//  5. StereoMatcher                  left->right KLT, rectified-epipolar check, depth;
+//  6. DynamicFilter                  mask candidates + epipolar + motion consistency, using
+//                                    last frame's stereo points for the metric motion test;
+//  7. bookkeeping                    outliers stop being tracked (drop_outliers); dynamic
+//                                    features are kept tracked but flagged, so their motion
+//                                    steers the mask and the flags stay visible.
+// The tracker's own RANSAC is off here: the dynamic filter is the geometric check, because
+// a RANSAC over all features would silently remove the moving ones before they are judged.
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "common/calibration.h"
+#include "vision/camera_model.h"
+#include "vision/dynamic_filter.h"
+#include "vision/feature_tracker.h"
+#include "vision/image_source.h"
+#include "vision/keyframe_selector.h"
+#include "vision/mask_propagation.h"
+#include "vision/stereo_matcher.h"
+
+namespace canyon::vision {
+
+struct FrontendOptions {
+  TrackerOptions tracker = [] {
+    TrackerOptions o;
+    o.ransac = false;  // the dynamic filter does the geometric check
+    return o;
+  }();
+  StereoOptions stereo;
+  KeyframeOptions keyframe;
+  DynamicFilterOptions filter;
+  MaskPropagationOptions propagation;
+  bool drop_outliers = true;   ///< stop tracking features rejected as outliers
+  bool drop_dynamic = false;   ///< stop tracking confirmed-dynamic features
+  bool detect_in_regions = true;  ///< start new features inside dynamic regions too
+  int mask_margin_px = 0;         ///< grow a fresh mask's regions by this much (detector boxes
+                                  ///< cut off limbs; segmenters miss object borders), px
+  int dynamic_hold_frames = 10;   ///< a confirmed-dynamic track stays dynamic this many
+                                  ///< frames while still inside a region (a walker's planted
+                                  ///< foot, a car pausing), frames
+};
+
+enum class MaskSource : uint8_t { kNone, kGiven, kProvider, kPropagated };
+
+/// One feature of a processed frame.
+struct FrameFeature {
+  uint64_t id = 0;
+  int track_length = 1;
+  cv::Point2f px_left;                                  ///< distorted pixel
+  Eigen::Vector2d xn_left = Eigen::Vector2d::Zero();    ///< undistorted normalised
+  cv::Point2f flow_px;                                  ///< px_left minus last frame's pixel
+  bool has_right = false;
+  cv::Point2f px_right;
+  Eigen::Vector2d xn_right = Eigen::Vector2d::Zero();
+  double depth_m = std::numeric_limits<double>::quiet_NaN();  ///< z in the left camera, m
+  double depth_sigma_m = std::numeric_limits<double>::quiet_NaN();
+  Eigen::Vector3d p_c = Eigen::Vector3d::Zero();        ///< stereo point, left camera frame, m
+  uint8_t region = 0;                                   ///< mask label (0: outside)
+  bool held = false;                                    ///< dynamic by dynamic_hold_frames
+  FeatureDecision decision;                             ///< class, residuals, reason
+  FeatureClass cls() const { return decision.cls; }
+  bool usable() const { return vision::usable(decision.cls); }
+};
+
+struct FrontendTiming {
+  double track_ms = 0, stereo_ms = 0, filter_ms = 0, mask_ms = 0, total_ms = 0;
+};
+
+struct FrontendFrame {
+  int64_t stamp_ns = 0;
+  std::size_t index = 0;
+  KeyframeDecision keyframe;
+  MaskSource mask_source = MaskSource::kNone;
+  cv::Mat mask;                    ///< the mask used (empty if none)
+  MotionModel model = MotionModel::kNone;
+  bool pnp_ok = false;
+  Eigen::Isometry3d T_c1_c0 = Eigen::Isometry3d::Identity();  ///< PnP motion, when pnp_ok
+  TrackerStats tracker;
+  int stereo_matches = 0;
+  std::vector<FrameFeature> features;
+  FrontendTiming timing;
+  int count(FeatureClass c) const;
+};
+
+/// Called on keyframes without a caller-given mask: returns the detector's mask for the frame.
+using MaskProvider = std::function<std::optional<cv::Mat>(const StereoFrame&)>;
+
+class Frontend {
+ public:
+  /// right: the right camera (nullopt for mono); T_c0_c1: right camera to left camera.
+  Frontend(CameraModel left, std::optional<CameraModel> right,
+           const Eigen::Isometry3d& T_c0_c1 = Eigen::Isometry3d::Identity(), FrontendOptions options = {});
+  /// cameras[0] left, cameras[1] right (if present) of a calib.yaml.
+  static Frontend fromCalibration(const Calibration& calib, FrontendOptions options = {});
+  /// The same from a dataset's calib.yaml (config/calibration_yaml.h; InputError naming the file).
+  static Frontend fromCalibrationFile(const std::string& calib_yaml, FrontendOptions options = {});
+
+  void setMaskProvider(MaskProvider provider) { provider_ = std::move(provider); }
+
+  /// mask: CV_8U of the image size for THIS frame (DetectionResult::mask), or empty.
+  /// R_c1_c0: gyro rotation from the previous frame's camera to this one, or nullopt.
+  FrontendFrame process(const StereoFrame& frame, const cv::Mat& mask = {},
+                        const std::optional<Eigen::Matrix3d>& R_c1_c0 = std::nullopt);
+  void reset();
+
+  const FeatureTracker& tracker() const { return tracker_; }
+  const FrontendOptions& options() const { return options_; }
+
+ private:
+  struct PrevObs {
+    cv::Point2f px_right;
+    bool has_right = false;
+    Eigen::Vector3d p_c = Eigen::Vector3d::Zero();
+    double depth_sigma_m = 0.0;
+    bool has_point = false;
+  };
+
+  CameraModel left_;
+  std::optional<StereoMatcher> stereo_;
+  FrontendOptions options_;
+  FeatureTracker tracker_;
+  KeyframeSelector keyframes_;
+  DynamicFilter filter_;
+  MaskPropagator propagator_;
+  MaskProvider provider_;
+  std::unordered_map<uint64_t, PrevObs> prev_;
+  std::unordered_map<uint64_t, int> dynamic_age_;  ///< frames since last confirmed dynamic
+  std::unordered_set<uint64_t> moving_;             ///< ids whose last test found motion
+  cv::Mat last_mask_;
+  std::optional<Eigen::Matrix3d> R_ck_kf_;          ///< gyro rotation since the keyframe
+};
+
+const char* toString(MaskSource s);
+
+}  // namespace canyon::vision

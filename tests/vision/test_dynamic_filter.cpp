@@ -1,0 +1,148 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "vision/dynamic_filter.h"
+
+using namespace canyon;
+using namespace canyon::vision;
+
+namespace {
+
+const CameraModel kCam(752, 480, 460, 460, 376, 240, DistortionModel::kNone, {});
+
+// A simulated frame pair: features seen by a camera moving by T_c1_c0, some on objects that
+// move by their own displacement (in the previous camera frame) between the frames.
+struct Scene {
+  std::mt19937 rng{42};
+  double pixel_noise = 0.15;  // px
+  std::vector<FilterFeature> features;
+
+  Eigen::Vector2d observe(const Eigen::Vector3d& p) {
+    std::normal_distribution<double> n(0.0, pixel_noise / kCam.fx());
+    return p.head<2>() / p.z() + Eigen::Vector2d(n(rng), n(rng));
+  }
+  /// Adds n points in a box; region: their mask label; v: object motion in c0, m per frame.
+  void add(int n, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen::Isometry3d& T_c1_c0,
+           uint8_t region, const Eigen::Vector3d& v, bool stereo = true) {
+    std::uniform_real_distribution<double> ux(lo.x(), hi.x()), uy(lo.y(), hi.y()), uz(lo.z(), hi.z());
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d p0(ux(rng), uy(rng), uz(rng));
+      FilterFeature f;
+      f.id = features.size();
+      f.has_prev = true;
+      f.region = region;
+      f.xn_prev = observe(p0);
+      f.xn_cur = observe(T_c1_c0 * (p0 + v));
+      if (stereo) {
+        f.depth_sigma_m = p0.z() * p0.z() * 0.3 / (460 * 0.5);  // 0.3 px disparity noise, 0.5 m baseline
+        std::normal_distribution<double> dz(0.0, f.depth_sigma_m);
+        f.p_prev_c = p0 * (1.0 + dz(rng) / p0.z());
+      }
+      features.push_back(f);
+    }
+  }
+};
+
+Eigen::Isometry3d forwardMotion() {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();  // the camera moves 1 m forward, yaws 1 deg
+  T.linear() = Eigen::AngleAxisd(1.0 * M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  T.translation() = -T.linear() * Eigen::Vector3d(0.05, 0.0, 1.0);  // p_c1 = R (p_c0 - c)
+  return T;
+}
+
+int countIf(const FilterResult& r, std::size_t begin, std::size_t end, FeatureClass c) {
+  int n = 0;
+  for (std::size_t i = begin; i < end; ++i) n += r.decisions[i].cls == c;
+  return n;
+}
+
+}  // namespace
+
+TEST(DynamicFilter, MovingCameraDualValidation) {
+  Scene s;
+  const Eigen::Isometry3d T = forwardMotion();
+  s.add(150, {-12, -3, 6}, {12, 1.5, 40}, T, 0, Eigen::Vector3d::Zero());     // static scene [0,150)
+  s.add(20, {2, 0, 9}, {4, 1.5, 12}, T, 1, Eigen::Vector3d::Zero());          // parked car   [150,170)
+  s.add(20, {-3, 0, 10}, {-1, 1.5, 14}, T, 2, {0.0, 0.25, 0.0});             // crossing: across the lines [170,190)
+  s.add(20, {2.5, 0, 10}, {4, 1.5, 14}, T, 3, {0.05, 0.0, 1.0});            // car in the next lane at our speed [190,210)
+  s.add(5, {-12, -3, 6}, {12, 1.5, 40}, T, 0, {0.0, 0.3, 0.0});              // undetected movers [210,215)
+  const DynamicFilter f(kCam);
+  const FilterResult r = f.apply(s.features);
+  ASSERT_EQ(r.model, MotionModel::kEpipolar);
+  ASSERT_TRUE(r.pnp_ok);
+  EXPECT_LT((r.T_c1_c0.translation() - T.translation()).norm(), 0.05);
+  EXPECT_GE(countIf(r, 0, 150, FeatureClass::kStatic), 145);
+  EXPECT_EQ(countIf(r, 150, 170, FeatureClass::kCandidateKept), 20);
+  EXPECT_EQ(countIf(r, 170, 190, FeatureClass::kDynamic), 20);
+  // Moving along the epipolar lines: the epipolar test passes, the motion test must not.
+  int along_epipolar_ok = 0;
+  for (std::size_t i = 190; i < 210; ++i) along_epipolar_ok += !r.decisions[i].epipolar_failed;
+  EXPECT_GE(along_epipolar_ok, 15);
+  EXPECT_EQ(countIf(r, 190, 210, FeatureClass::kDynamic), 20);
+  for (std::size_t i = 190; i < 210; ++i) EXPECT_EQ(r.decisions[i].motion_test, MotionTest::kReprojection);
+  EXPECT_EQ(countIf(r, 210, 215, FeatureClass::kOutlier), 5);
+  EXPECT_NE(r.decisions[180].reason().find("dynamic"), std::string::npos);
+}
+
+TEST(DynamicFilter, CheiralityWithoutStereo) {
+  // Mono: the motion test falls back to the depth signs along the epipolar line. An object
+  // coming towards the camera faster than the camera moves gives negative depth.
+  Scene s;
+  const Eigen::Isometry3d T = forwardMotion();
+  s.add(150, {-12, -3, 6}, {12, 1.5, 40}, T, 0, Eigen::Vector3d::Zero(), false);
+  s.add(20, {-4, 0, 10}, {-2, 1.5, 14}, T, 1, {0.0, 0.0, 2.5}, false);  // flow reversed: Z0 < 0
+  s.add(20, {2, 0, 9}, {4, 1.5, 12}, T, 2, Eigen::Vector3d::Zero(), false);
+  const FilterResult r = DynamicFilter(kCam).apply(s.features);
+  ASSERT_EQ(r.model, MotionModel::kEpipolar);
+  EXPECT_FALSE(r.pnp_ok);
+  EXPECT_GE(countIf(r, 150, 170, FeatureClass::kDynamic), 18);
+  EXPECT_GE(countIf(r, 170, 190, FeatureClass::kCandidateKept), 19);
+  EXPECT_EQ(r.decisions[155].motion_test, MotionTest::kCheirality);
+}
+
+TEST(DynamicFilter, StaticCameraUsesFlowMagnitude) {
+  Scene s;
+  const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
+  s.add(100, {-10, -3, 8}, {10, 2, 30}, I, 0, Eigen::Vector3d::Zero());
+  s.add(15, {1, 0, 10}, {2, 1.7, 11}, I, 1, {0.05, 0.0, 0.0});   // walking: ~2 px per frame
+  s.add(15, {-3, 0, 10}, {-2, 1.7, 11}, I, 2, Eigen::Vector3d::Zero());  // standing person
+  s.add(4, {-10, -3, 8}, {10, 2, 12}, I, 0, {0.08, 0.0, 0.0});  // undetected walker
+  const FilterResult r = DynamicFilter(kCam).apply(s.features);
+  ASSERT_EQ(r.model, MotionModel::kZeroFlow);
+  EXPECT_GE(countIf(r, 0, 100, FeatureClass::kStatic), 99);
+  EXPECT_EQ(countIf(r, 100, 115, FeatureClass::kDynamic), 15);
+  EXPECT_EQ(countIf(r, 115, 130, FeatureClass::kCandidateKept), 15);
+  EXPECT_EQ(countIf(r, 130, 134, FeatureClass::kOutlier), 4);
+  EXPECT_TRUE(std::isnan(r.decisions[105].epipolar_px));  // no epipolar test without motion
+  EXPECT_EQ(r.decisions[105].motion_test, MotionTest::kFlow);
+}
+
+TEST(DynamicFilter, PureRotationUsesHomography) {
+  Scene s;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(3.0 * M_PI / 180.0, Eigen::Vector3d(0.2, 1.0, 0.1).normalized()).toRotationMatrix();
+  s.add(120, {-10, -3, 5}, {10, 2, 30}, T, 0, Eigen::Vector3d::Zero());
+  s.add(15, {1, 0, 10}, {2, 1.7, 11}, T, 1, {0.0, 0.1, 0.0});
+  s.add(15, {-3, 0, 10}, {-2, 1.7, 11}, T, 2, Eigen::Vector3d::Zero());
+  const FilterResult r = DynamicFilter(kCam).apply(s.features);
+  ASSERT_EQ(r.model, MotionModel::kHomography);
+  EXPECT_GE(countIf(r, 0, 120, FeatureClass::kStatic), 118);
+  EXPECT_EQ(countIf(r, 120, 135, FeatureClass::kDynamic), 15);
+  EXPECT_EQ(countIf(r, 135, 150, FeatureClass::kCandidateKept), 15);
+}
+
+TEST(DynamicFilter, TooFewStaticFeaturesLeavesUnverified) {
+  Scene s;
+  const Eigen::Isometry3d T = forwardMotion();
+  s.add(5, {-10, -3, 8}, {10, 2, 30}, T, 0, Eigen::Vector3d::Zero());
+  s.add(30, {-4, -1, 6}, {4, 1.5, 9}, T, 1, Eigen::Vector3d::Zero());  // a bus filling the view
+  FilterFeature fresh;
+  fresh.id = 99;
+  s.features.push_back(fresh);  // no previous position
+  const FilterResult r = DynamicFilter(kCam).apply(s.features);
+  EXPECT_EQ(r.model, MotionModel::kNone);
+  EXPECT_EQ(r.count(FeatureClass::kUnverified), 35);
+  EXPECT_EQ(r.decisions.back().cls, FeatureClass::kNew);
+  EXPECT_FALSE(usable(FeatureClass::kUnverified));
+}

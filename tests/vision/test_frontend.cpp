@@ -1,0 +1,149 @@
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include <filesystem>
+
+#include "common/diagnostics.h"
+#include "config/calibration_yaml.h"
+#include "vision/frontend.h"
+
+using namespace canyon;
+using namespace canyon::vision;
+
+namespace {
+
+cv::Mat texture(cv::Size s, unsigned seed) {
+  cv::Mat m(s, CV_8U);
+  cv::theRNG().state = seed;
+  cv::randu(m, 0, 255);
+  cv::GaussianBlur(m, m, cv::Size(7, 7), 2.0);
+  cv::normalize(m, m, 0, 255, cv::NORM_MINMAX);
+  return m;
+}
+
+const CameraModel kCam(320, 240, 300, 300, 160, 120, DistortionModel::kNone, {});
+
+// Still background with a textured 60x60 "object" moving 3 px per frame to the right.
+StereoFrame sceneFrame(int i, cv::Rect* box) {
+  static const cv::Mat bg = texture({320, 240}, 11), obj = texture({60, 60}, 12);
+  StereoFrame f;
+  f.index = static_cast<std::size_t>(i);
+  f.stamp_ns = i * 100'000'000LL;
+  f.left = bg.clone();
+  *box = cv::Rect(60 + 3 * i, 90, 60, 60);
+  obj.copyTo(f.left(*box));
+  return f;
+}
+
+}  // namespace
+
+TEST(Frontend, FlagsAMovingObjectInItsMask) {
+  FrontendOptions o;
+  o.tracker.max_features = 150;
+  o.tracker.min_distance_px = 12;
+  Frontend fe(kCam, std::nullopt, Eigen::Isometry3d::Identity(), o);
+  int dynamic_in_box = 0, static_outside = 0, wrong = 0;
+  for (int i = 0; i < 8; ++i) {
+    cv::Rect box;
+    const StereoFrame f = sceneFrame(i, &box);
+    cv::Mat mask(f.left.size(), CV_8U, cv::Scalar(0));
+    mask(box).setTo(1);
+    const FrontendFrame out = fe.process(f, mask);
+    EXPECT_EQ(out.mask_source, MaskSource::kGiven);
+    if (i > 0) {
+      EXPECT_EQ(out.model, MotionModel::kZeroFlow);
+    }
+    const cv::Rect inner(box.x + 8, box.y + 8, box.width - 16, box.height - 16);  // clear of the edges
+    for (const FrameFeature& ft : out.features) {
+      if (ft.track_length < 2) continue;
+      if (inner.contains(ft.px_left)) {
+        dynamic_in_box += ft.cls() == FeatureClass::kDynamic;
+        wrong += ft.cls() != FeatureClass::kDynamic;
+      } else if (!box.contains(ft.px_left)) {
+        static_outside += ft.cls() == FeatureClass::kStatic;
+        wrong += ft.cls() == FeatureClass::kDynamic;
+      }
+    }
+  }
+  EXPECT_GE(dynamic_in_box, 15);
+  EXPECT_GT(static_outside, 300);
+  EXPECT_LE(wrong, 3);
+}
+
+TEST(Frontend, MaskProviderRunsOnKeyframesAndMasksArePropagated) {
+  FrontendOptions o;
+  o.keyframe.max_interval_s = 0.3;  // still camera: keyframes by time
+  Frontend fe(kCam, std::nullopt, Eigen::Isometry3d::Identity(), o);
+  std::vector<std::size_t> asked;
+  fe.setMaskProvider([&](const StereoFrame& f) -> std::optional<cv::Mat> {
+    asked.push_back(f.index);
+    cv::Mat m(f.left.size(), CV_8U, cv::Scalar(0));
+    m(cv::Rect(60 + 3 * static_cast<int>(f.index), 90, 60, 60)).setTo(1);
+    return m;
+  });
+  std::vector<MaskSource> sources;
+  for (int i = 0; i < 8; ++i) {
+    cv::Rect box;
+    const FrontendFrame out = fe.process(sceneFrame(i, &box));
+    sources.push_back(out.mask_source);
+    if (out.mask_source == MaskSource::kPropagated) {
+      // The propagated region has followed the object (within the dilation and fit error).
+      const cv::Rect got = cv::boundingRect(out.mask);
+      EXPECT_NEAR(got.x, box.x, 4) << "frame " << i;
+    }
+  }
+  EXPECT_EQ(asked, (std::vector<std::size_t>{0, 3, 6}));
+  EXPECT_EQ(sources[0], MaskSource::kProvider);
+  EXPECT_EQ(sources[1], MaskSource::kPropagated);
+  EXPECT_EQ(sources[3], MaskSource::kProvider);
+}
+
+TEST(Frontend, RejectsAMaskOfTheWrongSize) {
+  Frontend fe(kCam, std::nullopt);
+  cv::Rect box;
+  EXPECT_THROW(fe.process(sceneFrame(0, &box), cv::Mat(10, 10, CV_8U, cv::Scalar(0))), std::invalid_argument);
+}
+
+TEST(Frontend, StereoFramesGetDepth) {
+  // A fronto-parallel textured plane 5 m away seen by a 0.1 m stereo pair: disparity 6 px.
+  const cv::Mat left = texture({320, 240}, 21);
+  cv::Mat right(left.size(), CV_8U, cv::Scalar(0));
+  left.colRange(6, 320).copyTo(right.colRange(0, 314));
+  Eigen::Isometry3d T_c0_c1 = Eigen::Isometry3d::Identity();
+  T_c0_c1.translation().x() = 0.1;
+  Frontend fe(kCam, kCam, T_c0_c1);
+  StereoFrame f;
+  f.left = left;
+  f.right = right;
+  const FrontendFrame out = fe.process(f);
+  ASSERT_GT(out.stereo_matches, 50);
+  for (const FrameFeature& ft : out.features) {
+    if (!ft.has_right || ft.px_right.x < 10.f) continue;  // LK is biased where its window leaves the image
+    EXPECT_NEAR(ft.depth_m, 5.0, 0.1) << ft.px_left << " " << ft.px_right;
+    EXPECT_NEAR(ft.p_c.z(), ft.depth_m, 1e-12);
+  }
+}
+
+TEST(Frontend, FromCalibrationYaml) {
+  Calibration c;
+  CameraCalibration cam;
+  cam.width = 320;
+  cam.height = 240;
+  cam.fx = cam.fy = 300;
+  cam.cx = 160;
+  cam.cy = 120;
+  cam.dist = {-0.1, 0.01, 0.0, 0.0};
+  c.cameras = {cam, cam};
+  c.cameras[1].name = "cam1";
+  c.cameras[1].T_b_c.translation().x() = 0.1;
+  const auto path = std::filesystem::temp_directory_path() / "canyon_frontend_calib.yaml";
+  config::writeCalibration(path.string(), c);
+  Frontend fe = Frontend::fromCalibrationFile(path.string());
+  std::filesystem::remove(path);
+  cv::Rect box;
+  const FrontendFrame out = fe.process(sceneFrame(0, &box));
+  EXPECT_GT(out.features.size(), 50u);
+  EXPECT_EQ(fe.tracker().camera().distortionModel(), DistortionModel::kRadTan);
+  EXPECT_THROW(Frontend::fromCalibrationFile("/nonexistent/calib.yaml"), InputError);
+}
