@@ -48,7 +48,7 @@ void saastamoinenZenith(const Geodetic& rx, double humidity, double& zhd, double
 double geometricRange(const Eigen::Vector3d& sat_e, const Eigen::Vector3d& rx_e);
 
 /// Time derivative of geometricRange for satellite velocity v_s and receiver velocity v_r:
-/// u . (v_s - v_r) + omega_e / c (vy_s x_r + y_s vx_r - vx_s y_r - x_s vy_r), u from rx to sat.
+/// u . (v_s - v_r) + omega_e / c (vx_s y_r + x_s vy_r - vy_s x_r - y_s vx_r), u from rx to sat.
 double geometricRangeRate(const Eigen::Vector3d& sat_e, const Eigen::Vector3d& sat_vel_e,
                           const Eigen::Vector3d& rx_e, const Eigen::Vector3d& rx_vel_e);
 

@@ -1,6 +1,7 @@
 #pragma once
 // Broadcast navigation messages as read from RINEX 2/3 navigation files.
 #include <array>
+#include <cstddef>
 #include <map>
 #include <vector>
 
@@ -27,7 +28,8 @@ struct KeplerEphemeris {
   int health = 0;
   double accuracy_m = 0;  ///< URA / SISA, m
   int code = 0;           ///< GPS codes on L2; Galileo data sources (bit 0 I/NAV E1-B, bit 1 F/NAV, bit 2 I/NAV E5b)
-  double fit_interval_h = 0;
+  double fit_interval_h = 0;  ///< GPS: hours as in RINEX (0 = unknown/4 h); QZSS: 2 (flag 0) or 4 (flag 1)
+  int l2p_flag = 0;           ///< GPS L2 P data flag (RINEX BROADCAST ORBIT-5, field 4)
 };
 
 /// GLONASS broadcast ephemeris: state vector in PZ-90 at toe, with lunisolar acceleration.
@@ -59,7 +61,8 @@ struct NavData {
   Klobuchar gps_iono;  ///< GPSA/GPSB (or RINEX 2 ION ALPHA/BETA)
   Klobuchar bds_iono;  ///< BDSA/BDSB
   std::array<double, 3> gal_iono{0, 0, 0};  ///< GAL ai0..ai2 (NeQuick)
-  int leap_seconds = 0;
+  int leap_seconds = 0;  ///< GPST - UTC from the header (BDS-referenced values converted), 0 if absent
+  std::size_t skipped_records = 0;  ///< SBAS/IRNSS records read but not kept (no model for them)
 
   /// Appends another file's records (duplicates are removed by sortAndDedup()).
   void merge(const NavData& other);
