@@ -210,6 +210,38 @@ TEST(RinexNavRoundTrip, WriterLayout) {
   EXPECT_TRUE(saw_end);
 }
 
+// Edge cases the fuzz harness's round-trip check is sensitive to: toe_s = 604800 (the writer
+// prints toe in the next week, shifting the transmission time by a week) and a BeiDou-only
+// LEAP SECONDS value that becomes > 80 s after the BDT -> GPST conversion.
+TEST(RinexNavRoundTrip, WeekEndToeAndBdsLeapSeconds) {
+  const std::string text =
+      "     3.02           N: GNSS NAV DATA    C: BEIDOU           RINEX VERSION / TYPE\n"
+      "    70     4   573     6                                    LEAP SECONDS\n"
+      "                                                            END OF HEADER\n"
+      "C11 2019 04 27 23 59 59 5.142397712916D-04 4.822720001130D-11 0.000000000000D+00\n"
+      "     1.000000000000D+00 3.683125000000D+02-2.525105236018D-09-2.795258832287D+00\n"
+      "     1.201452687383D-05 2.179638249800D-04-4.153698682785D-07 5.282313154221D+03\n"
+      "     6.048000000000D+05-9.546056389809D-08 2.896024146824D+00 1.001171767712D-07\n"
+      "     9.599186642221D-01 1.714062500000D+01 2.199281951138D+00 3.538718873486D-09\n"
+      "    -9.214669305369D-11                    6.940000000000D+02                   \n"
+      "     2.000000000000D+00 0.000000000000D+00 1.420000028673D-08-1.039999997232D-08\n"
+      "    -1.999000000000D+09 0.000000000000D+00                                      \n";
+  std::istringstream in(text);
+  Diagnostics diag;
+  const NavData nav = readRinexNav(in, "edge.nav", diag);
+  EXPECT_EQ(diag.count(), 0u);
+  EXPECT_EQ(nav.leap_seconds, 84);
+  ASSERT_EQ(nav.kepler.size(), 1u);
+  EXPECT_EQ(nav.kepler[0].toe, GpsTime::fromBdt(695, 0.0));
+  const NavData back = writeAndRead(nav);  // no warnings
+  EXPECT_EQ(back.leap_seconds, 84);
+  ASSERT_EQ(back.kepler.size(), 1u);
+  // The same instants; toe is printed as 0 s of the next week rather than as 604800 s.
+  EXPECT_EQ(back.kepler[0].toe, nav.kepler[0].toe);
+  EXPECT_EQ(back.kepler[0].ttr, nav.kepler[0].ttr);
+  EXPECT_DOUBLE_EQ(back.kepler[0].toe_s, 0.0);
+}
+
 TEST(RinexNavRoundTrip, RealFiles) {
   const auto root = dataRoot(CANYON_SOURCE_DIR);
   if (!root) GTEST_SKIP() << "skipped: data not found";
