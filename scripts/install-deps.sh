@@ -6,7 +6,7 @@ pkgs=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libceres-dev libopencv-dev libyaml-cpp-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
-  rtklib python3-matplotlib clang libclang-rt-14-dev
+  zlib1g-dev rtklib python3-matplotlib clang libclang-rt-14-dev
 )
 missing=()
 for p in "${pkgs[@]}"; do
