@@ -7,7 +7,21 @@
 namespace canyon::estimator {
 namespace {
 using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// d(rho^i - rho^ref)/dp for every non-reference satellite: shared by code and phase.
+RowMajor ddPositionJacobian(const std::vector<DdSatellite>& group, const Eigen::Vector3d& p) {
+  const int n = static_cast<int>(group.size()) - 1;
+  Eigen::Vector3d g_ref;
+  sagnacRange(group[0].sat_pos_rover, p, &g_ref);
+  RowMajor J(n, 3);
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3d g;
+    sagnacRange(group[static_cast<std::size_t>(i + 1)].sat_pos_rover, p, &g);
+    J.row(i) = (g - g_ref).transpose();
+  }
+  return J;
 }
+}  // namespace
 
 double sagnacRange(const Eigen::Vector3d& s, const Eigen::Vector3d& p, Eigen::Vector3d* d_rx) {
   const Eigen::Vector3d d = s - p;
@@ -49,15 +63,7 @@ bool DdCodeFactor::Evaluate(double const* const* parameters, double* residuals, 
   const int n = num_residuals();
   Eigen::Map<Eigen::VectorXd>(residuals, n) = W_ * rawResiduals(p);
   if (jacobians && jacobians[0]) {
-    Eigen::Vector3d g_ref;
-    sagnacRange(group_[0].sat_pos_rover, p, &g_ref);
-    RowMajor J(n, 3);
-    for (int i = 0; i < n; ++i) {
-      Eigen::Vector3d g;
-      sagnacRange(group_[static_cast<std::size_t>(i + 1)].sat_pos_rover, p, &g);
-      J.row(i) = (g - g_ref).transpose();
-    }
-    Eigen::Map<RowMajor>(jacobians[0], n, 3) = W_ * J;
+    Eigen::Map<RowMajor>(jacobians[0], n, 3) = W_ * ddPositionJacobian(group_, p);
   }
   return true;
 }
@@ -89,15 +95,7 @@ bool DdPhaseFactor::Evaluate(double const* const* parameters, double* residuals,
   Eigen::Map<Eigen::VectorXd>(residuals, n) = W_ * rawResiduals(p, amb);
   if (!jacobians) return true;
   if (jacobians[0]) {
-    Eigen::Vector3d g_ref;
-    sagnacRange(group_[0].sat_pos_rover, p, &g_ref);
-    RowMajor J(n, 3);
-    for (int i = 0; i < n; ++i) {
-      Eigen::Vector3d g;
-      sagnacRange(group_[static_cast<std::size_t>(i + 1)].sat_pos_rover, p, &g);
-      J.row(i) = (g - g_ref).transpose();
-    }
-    Eigen::Map<RowMajor>(jacobians[0], n, 3) = W_ * J;
+    Eigen::Map<RowMajor>(jacobians[0], n, 3) = W_ * ddPositionJacobian(group_, p);
   }
   // d r / d N_ref = -lambda_ref for every row; d r_i / d N_i = lambda_i.
   if (jacobians[1]) Eigen::Map<Eigen::VectorXd>(jacobians[1], n) = W_ * Eigen::VectorXd::Constant(n, -group_[0].wavelength_m);
