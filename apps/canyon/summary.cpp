@@ -36,7 +36,8 @@ void writeSummaryJson(const std::string& path, const pipeline::SolveConfig& cfg,
   for (std::size_t q = 1; q < st.by_quality.size(); ++q)
     if (st.by_quality[q]) j.value(qualityName(static_cast<Quality>(q)), st.by_quality[q]);
   j.endObject();
-  j.value("rejected_observations", st.rejected_obs).value("warnings", st.warnings).value("seconds", st.seconds);
+  j.value("rejected_observations", st.rejected_obs).value("gated_fixes", st.gated_fixes);
+  j.value("warnings", st.warnings).value("seconds", st.seconds);
   j.endObject();
   std::ofstream f(path);
   if (!f) throw std::runtime_error("cannot write summary " + path);

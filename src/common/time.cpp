@@ -98,7 +98,12 @@ GpsTime GpsTime::fromBdt(int bdt_week, double sow) { return fromWeekTow(bdt_week
 
 GpsTime GpsTime::fromGst(int gst_week, double tow) { return fromWeekTow(gst_week + 1024, tow); }
 
-GpsTime GpsTime::fromGlonass(const CalendarTime& c) { return fromUtc(c) - 10800.0; }
+// GLONASS time is UTC(SU) + 3 h. The leap-second count must be looked up at the UTC instant,
+// not at the Moscow calendar date: between 00:00 and 03:00 Moscow time on the day of a leap
+// second, UTC is still on the previous day.
+GpsTime GpsTime::fromGlonass(const CalendarTime& c) {
+  return fromUtc(nsToCalendar(calendarToNs(c) - 10800 * kNsPerSec));
+}
 
 int GpsTime::week() const {
   int64_t w = ns / kNsPerWeek;

@@ -39,7 +39,18 @@ double eccentricAnomaly(double m, double e) {
   return ecc;
 }
 
-constexpr double kDefaultSigma_m = 500.0;  // no URA/SISA given (Galileo NAPA, blank field)
+constexpr double kDefaultSigma_m = 500.0;  // no SISA given (Galileo NAPA, blank field)
+// GPS, QZSS and BeiDou write the URA as metres; 0.0 is what many receivers and converters
+// write for URA index 0 (best accuracy, upper bound 2.4 m, IS-GPS-200 20.3.3.3.1.3), so it
+// is not "missing". Treating it as missing (500 m) made every such satellite weightless.
+constexpr double kUraIndex0_m = 2.4;
+
+double orbitSigma(const KeplerEphemeris& eph) {
+  if (eph.accuracy_m > 0.0) return eph.accuracy_m;
+  const bool ura_system = eph.sat.sys == System::GPS || eph.sat.sys == System::QZS ||
+                          eph.sat.sys == System::BDS;
+  return ura_system && eph.accuracy_m == 0.0 ? kUraIndex0_m : kDefaultSigma_m;
+}
 
 }  // namespace
 
@@ -107,7 +118,7 @@ SatState keplerState(const KeplerEphemeris& eph, GpsTime t) {
   const double dt = t - eph.toc;
   s.clock_s = eph.af0 + eph.af1 * dt + eph.af2 * dt * dt + f * e * eph.sqrt_a * sin_e;
   s.clock_drift = eph.af1 + 2.0 * eph.af2 * dt + f * e * eph.sqrt_a * cos_e * e_dot;
-  const double sigma = eph.accuracy_m > 0.0 ? eph.accuracy_m : kDefaultSigma_m;
+  const double sigma = orbitSigma(eph);
   s.variance_m2 = sigma * sigma;
   s.health = eph.health;
   s.tgd = eph.tgd;

@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
+#include "common/statistics.h"
 #include "common/geodesy.h"
 #include "gnss/ambiguity_resolution.h"
 #include "gnss/atmosphere.h"

@@ -1,9 +1,10 @@
 // The generic fault detection and exclusion loop (RAIM FDE). The chi-square quantile is the
-// one of gnss/ambiguity_resolution.h (shared with the fixed-solution validation).
+// one of common/statistics.h (shared with the fixed-solution validation).
 #include <cmath>
 #include <limits>
 #include <map>
 
+#include "common/statistics.h"
 #include "gnss/ambiguity_resolution.h"
 #include "gnss/spp_wls.h"
 

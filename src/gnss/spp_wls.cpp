@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
+#include "common/statistics.h"
 #include "gnss/ambiguity_resolution.h"
 #include "gnss/atmosphere.h"
 #include "gnss/spp_wls.h"

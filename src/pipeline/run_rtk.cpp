@@ -38,14 +38,13 @@ RunStats runRtk(const SolveConfig& cfg, const GnssInputs& in, SolutionWriter& ou
   const gnss::SppOptions spp_opt = sppOptionsFor(cfg);
 
   RunStats st;
-  std::optional<Eigen::Vector3d> prior;
-  if (in.rover.header.approx_pos.norm() > 6.0e6) prior = in.rover.header.approx_pos;
+  gnss::SppSequence spp_seq(spp_opt);
+  if (in.rover.header.approx_pos.norm() > 6.0e6) spp_seq.setPosition(in.rover.header.approx_pos);
   Progress progress("rtk", in.rover.epochs.size());
   for (const auto& epoch : in.rover.epochs) {
     ++st.epochs;
     progress.update(st.epochs);
-    const gnss::SppSolution spp = gnss::solveSpp(epoch, in.nav, spp_opt, prior);
-    if (spp.valid) prior = spp.pos;
+    const gnss::SppSolution spp = spp_seq.solve(epoch, in.nav);
     double age = 0.0;
     const gnss::ObsEpoch* base = aligner.pair(epoch.time, age);
     SolutionEpoch e;

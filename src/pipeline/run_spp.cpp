@@ -2,6 +2,7 @@
 
 #include "common/progress.h"
 #include "gnss/spp.h"
+#include "gnss/spp_filter.h"
 
 namespace canyon::pipeline {
 
@@ -29,18 +30,26 @@ SolutionEpoch toSolutionEpoch(const gnss::SppSolution& s) {
 RunStats runSpp(const SolveConfig& cfg, const GnssInputs& in, SolutionWriter& out) {
   const gnss::SppOptions opt = sppOptionsFor(cfg);
   RunStats st;
-  std::optional<Eigen::Vector3d> prior;
-  if (in.rover.header.approx_pos.norm() > 6.0e6) prior = in.rover.header.approx_pos;
+  // The sequence carries the last position and the inter-system clock offsets from epoch to
+  // epoch; under blockage one system with two satellites still helps once its offset is known.
+  gnss::SppSequence seq(opt);
+  if (in.rover.header.approx_pos.norm() > 6.0e6) seq.setPosition(in.rover.header.approx_pos);
+  gnss::SppPositionFilter filter(cfg.spp_filter);
   Progress progress("spp", in.rover.epochs.size());
   for (const auto& epoch : in.rover.epochs) {
     ++st.epochs;
     progress.update(st.epochs);
-    const gnss::SppSolution s = gnss::solveSpp(epoch, in.nav, opt, prior);
+    const gnss::SppSolution s = seq.solve(epoch, in.nav);
     for (const auto& sat : s.sats)
       if (!sat.used) ++st.rejected_obs;
     if (!s.valid) continue;
     SolutionEpoch e = toSolutionEpoch(s);
-    prior = e.pos;
+    if (cfg.spp_doppler_filter) {
+      const gnss::SppFilterOutput f = filter.update(s);
+      e.pos = f.pos;
+      e.pos_cov = f.pos_cov;
+      if (f.coasted) ++st.gated_fixes;
+    }
     out.write(e);
     ++st.solutions;
     ++st.by_quality[static_cast<std::size_t>(e.quality)];

@@ -11,6 +11,7 @@ struct RunStats {
   std::array<std::size_t, 8> by_quality{};  ///< index = Quality value
   std::size_t rejected_obs = 0;    ///< observations excluded (masks, RAIM, outliers)
   std::size_t warnings = 0;        ///< input warnings
+  std::size_t gated_fixes = 0;     ///< spp: fixes the Doppler filter rejected (position coasted)
   double seconds = 0.0;            ///< wall time of the whole run
 
   double fixRate() const {

@@ -36,7 +36,33 @@ void SolveConfig::bind(config::Registry& r) {
   r.add("spp.cn0_weighting", spp.cn0_weighting, "scale code variance by C/N0");
   r.add("spp.cn0_ref_dbhz", spp.cn0_ref_dbhz, "dB-Hz", "reference C/N0 of the weighting");
   r.add("spp.max_gdop", spp.max_gdop, "", "epochs with a larger GDOP are invalid");
+  r.add("spp.humidity", spp.humidity, "", "relative humidity of the standard atmosphere, 0..1");
+  r.add("spp.reject_inconsistent", spp.reject_inconsistent, "invalid if the chi-square test fails after FDE");
+  r.add("spp.robust", spp.robust, "IGG-III re-weighting of standardised code residuals");
+  r.add("spp.robust_k0", spp.robust_k0, "sigma", "IGG-III: full weight below");
+  r.add("spp.robust_k1", spp.robust_k1, "sigma", "IGG-III: rejected above");
+  r.add("spp.robust_negative_factor", spp.robust_negative_factor, "", "k0, k1 scale for negative residuals");
+  r.add("spp.consensus", spp.consensus, "start the robust fit from an MSAC consensus subset");
+  r.add("spp.consensus_threshold", spp.consensus_threshold, "sigma", "MSAC inlier bound");
+  r.add("spp.sigma_code_bias_m", spp.sigma_code_bias_m, "m", "code bias sigma added to every pseudorange");
+  r.add("spp.cn0_weight_slope_db", spp.cn0_weight_slope_db, "dB", "dB per decade of variance in the C/N0 factor");
+  r.add("spp.two_sided", spp.two_sided, "different C/N0 weighting of negative residuals");
+  r.add("spp.cn0_negative_slope_db", spp.cn0_negative_slope_db, "dB", "C/N0 slope for negative residuals, <= 0 off");
+  r.add("spp.max_position_sigma_m", spp.max_position_sigma_m, "m", "invalid if sqrt(trace(P)) is larger, 0 off");
+  r.add("spp.min_height_m", spp.min_height_m, "m", "lowest plausible ellipsoidal height");
+  r.add("spp.max_height_m", spp.max_height_m, "m", "highest plausible ellipsoidal height");
+  r.add("spp.sigma_doppler_mps", spp.sigma_doppler_mps, "m/s", "zenith range-rate sigma");
+  r.add("spp.max_iterations", spp.max_iterations, "", "Gauss-Newton iterations per fit");
+  r.add("spp.track_isb", spp.track_isb, "constrain inter-system clock offsets to their running median");
+  r.add("spp.isb_sigma_m", spp.isb_sigma_m, "m", "sigma of the inter-system clock constraint");
+  r.add("spp.isb_window", spp.isb_window, "epochs", "running-median window of the inter-system offsets");
+  r.add("spp.isb_min_samples", spp.isb_min_samples, "epochs", "epochs before the constraint applies");
   r.add("spp.doppler_velocity", spp.doppler_velocity, "solve velocity and clock drift from Doppler");
+  r.add("spp.doppler_filter", spp_doppler_filter, "spp mode: carry the position with Doppler, gate outlier fixes");
+  r.add("spp.filter_velocity_noise", spp_filter.velocity_noise_mps2, "m^2/s^3", "velocity model error of the filter");
+  r.add("spp.filter_outlier_pfa", spp_filter.outlier_pfa, "", "false-alarm probability of the innovation gate");
+  r.add("spp.filter_max_coast_s", spp_filter.max_coast_s, "s", "longest run of gated fixes before a restart");
+  r.add("spp.filter_reset_sigma_m", spp_filter.reset_sigma_m, "m", "restart when the filter sigma exceeds this");
   r.add("rtk.window_epochs", rtk.window_epochs, "", "epochs in the sliding window");
   r.add("rtk.q_horizontal", rtk.q_horizontal, "m^2/s^3", "white-acceleration density, horizontal");
   r.add("rtk.q_vertical", rtk.q_vertical, "m^2/s^3", "white-acceleration density, vertical");
@@ -70,6 +96,15 @@ void SolveConfig::validate() const {
   if (output_rate_hz < 0.0) throw UsageError("output.rate_hz must not be negative");
   if (spp.raim_pfa <= 0.0 || spp.raim_pfa >= 1.0) throw UsageError("spp.raim_pfa must be in (0, 1)");
   if (spp.sigma_code_m <= 0.0) throw UsageError("spp.sigma_code_m must be positive");
+  if (spp.robust_k1 <= spp.robust_k0 || spp.robust_k0 <= 0.0)
+    throw UsageError("spp.robust_k0 and spp.robust_k1 must satisfy 0 < k0 < k1");
+  if (spp.humidity < 0.0 || spp.humidity > 1.0) throw UsageError("spp.humidity must be in [0, 1]");
+  if (spp.isb_sigma_m <= 0.0) throw UsageError("spp.isb_sigma_m must be positive");
+  if (spp_filter.outlier_pfa <= 0.0 || spp_filter.outlier_pfa >= 1.0)
+    throw UsageError("spp.filter_outlier_pfa must be in (0, 1)");
+  if (spp_filter.velocity_noise_mps2 <= 0.0) throw UsageError("spp.filter_velocity_noise must be positive");
+  if (spp.isb_window < 1) throw UsageError("spp.isb_window must be at least 1");
+  if (spp.max_iterations < 1) throw UsageError("spp.max_iterations must be at least 1");
 }
 
 unsigned SolveConfig::systemsMask() const {

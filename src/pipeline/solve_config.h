@@ -7,6 +7,7 @@
 #include "config/registry.h"
 #include "estimator/rtk_estimator.h"
 #include "gnss/spp.h"
+#include "gnss/spp_filter.h"
 
 namespace canyon::pipeline {
 
@@ -34,6 +35,8 @@ struct SolveConfig {
   double pair_tolerance_s = 0.005;  ///< rover/base epoch pairing tolerance
   bool strict = false;
   gnss::SppOptions spp;
+  bool spp_doppler_filter = true;  ///< spp mode: Doppler-aided position filter (spp_filter.h)
+  gnss::SppFilterOptions spp_filter;
   estimator::RtkOptions rtk;
 
   /// Binds every field to its key in `r`. The config must outlive the registry.

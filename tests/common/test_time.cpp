@@ -71,3 +71,16 @@ TEST(Time, CivilDaysRoundTrip) {
     EXPECT_EQ(canyon::daysFromCivil(y, m, dd), d);
   }
 }
+
+TEST(Time, GlonassAroundALeapSecondUsesTheUtcInstant) {
+  // 2017-01-01 01:00 Moscow = 2016-12-31 22:00 UTC, before the leap second of 2017-01-01:
+  // GPS - UTC was still 17 s.
+  const GpsTime g = GpsTime::fromGlonass({2017, 1, 1, 1, 0, 0.0});
+  EXPECT_EQ(g.ns, GpsTime::fromUtc({2016, 12, 31, 22, 0, 0.0}).ns);
+  EXPECT_NEAR(g - GpsTime::fromCalendar({2016, 12, 31, 22, 0, 0.0}), 17.0, 1e-9);
+  // Round trip through the GLONASS calendar on both sides of the leap.
+  for (const int hour : {1, 2, 4}) {
+    const GpsTime t = GpsTime::fromGlonass({2017, 1, 1, hour, 30, 0.0});
+    EXPECT_EQ(GpsTime::fromGlonass(t.glonassCalendar()).ns, t.ns) << hour;
+  }
+}

@@ -105,18 +105,6 @@ std::vector<AmbiguityInfo> infoFor(const DdModel& m) {
   return info;
 }
 
-TEST(AmbiguityStatistics, QuantilesAndCdf) {
-  EXPECT_NEAR(normalQuantile(0.975), 1.959963985, 1e-8);
-  EXPECT_NEAR(normalQuantile(0.5), 0.0, 1e-12);
-  EXPECT_NEAR(normalQuantile(1e-6), -4.753424309, 1e-7);
-  EXPECT_NEAR(chiSquareQuantile(0.95, 1), 3.841458821, 1e-7);
-  EXPECT_NEAR(chiSquareQuantile(0.999, 5), 20.51500566, 1e-6);
-  EXPECT_NEAR(chiSquareQuantile(0.95, 10), 18.30703805, 1e-6);
-  EXPECT_NEAR(chiSquareQuantile(0.99, 100), 135.8067232, 1e-5);
-  EXPECT_NEAR(chiSquareCdf(2.0, 2), 1.0 - std::exp(-1.0), 1e-12);
-  EXPECT_NEAR(chiSquareCdf(30.0, 3), 1.0, 1e-5);
-}
-
 TEST(AmbiguityStatistics, BootstrapSuccessRateOfDiagonalIsExact) {
   // For a diagonal Q integer rounding is optimal and its success rate is the product formula.
   Eigen::MatrixXd Q = Eigen::Vector3d(0.04, 0.09, 0.01).asDiagonal();

@@ -149,17 +149,6 @@ TEST(SppWls, LargeGdopIsRejected) {
   EXPECT_GT(r.dops.gdop, 30.0);
 }
 
-TEST(SppChiSquare, QuantilesUsedByRaimMatchTables) {
-  EXPECT_NEAR(chiSquareQuantile(0.999, 1), 10.828, 1e-3);
-  EXPECT_NEAR(chiSquareQuantile(0.999, 5), 20.515, 1e-3);
-  EXPECT_NEAR(chiSquareQuantile(0.95, 10), 18.307, 1e-3);
-  EXPECT_NEAR(chiSquareQuantile(0.99, 3), 11.345, 1e-3);
-  EXPECT_NEAR(chiSquareQuantile(0.999, 30), 59.703, 1e-3);
-  EXPECT_NEAR(chiSquareQuantile(0.5, 2), 2.0 * std::log(2.0), 1e-9);
-  EXPECT_NEAR(chiSquareCdf(chiSquareQuantile(0.9, 7), 7), 0.9, 1e-10);
-  EXPECT_NEAR(chiSquareCdf(2.0, 2), 1.0 - std::exp(-1.0), 1e-12);
-}
-
 TEST(SppRaim, DetectsAndExcludesFiftyMetreFault) {
   const Eigen::Vector3d rx = receiverEcef();
   std::mt19937 rng(7);
