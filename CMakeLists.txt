@@ -35,6 +35,7 @@ if(CANYON_SANITIZE)
 endif()
 
 add_subdirectory(src/common)
+add_subdirectory(src/imu)
 add_subdirectory(src/gnss)
 add_subdirectory(src/solution)
 add_subdirectory(src/eval)

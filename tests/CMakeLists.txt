@@ -9,6 +9,7 @@ canyon_test(estimator)
 canyon_test(pipeline)
 canyon_test(vision)
 canyon_test(sim)
+canyon_test(imu)
 # CLI contract tests drive the built executable.
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(test_cli ${cli_srcs})
