@@ -65,6 +65,9 @@ r_args=(-k "$here/rtklib/spp.conf" -o "$out/hk_r.pos" "$hk/COM3_190428_124409.ob
 rnx2rtkp "${r_args[@]}" 2>/dev/null
 t_r=$(best_time rnx2rtkp "${r_args[@]}")
 row "Hong Kong TST urban (u-blox, 1760 s)" spp canyon "$(metric "$out/hk_c.pos" --truth "$hk/groundTruth_TST.csv")" "$t_c"
+# The same without the Doppler-aided position filter: per-epoch fixes, as rnx2rtkp makes them.
+"$canyon" "${c_args[@]}" --set spp.doppler_filter=false --out "$out/hk_c1.pos" 2>/dev/null
+row "" spp "canyon, per epoch (spp.doppler_filter=false)" "$(metric "$out/hk_c1.pos" --truth "$hk/groundTruth_TST.csv")" "-"
 row "" spp rnx2rtkp "$(metric "$out/hk_r.pos" --truth "$hk/groundTruth_TST.csv")" "$t_r"
 
 # 2. Septentrio static 1 m baseline: SPP against the known rover point.

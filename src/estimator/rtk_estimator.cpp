@@ -11,23 +11,12 @@
 #include "estimator/dd_factors.h"
 #include "estimator/marginalization.h"
 #include "estimator/motion_factors.h"
-#include "gnss/lambda.h"
+#include "estimator/rtk_groups.h"
 
 namespace canyon::estimator {
 
 using gnss::SatId;
 using gnss::SignalSd;
-
-// One DD phase group of the current epoch, as added to the problem.
-struct PhaseGroupRef {
-  std::vector<const SignalSd*> sigs;   // reference first
-  std::vector<AmbiguityKey> keys;
-  std::vector<Ambiguity*> ambs;
-  std::vector<double> sigma_m;         // SD sigma per satellite
-  DdPhaseFactor* factor = nullptr;
-  ceres::ResidualBlockId id = nullptr;
-  bool fixable = true;
-};
 
 namespace {
 
@@ -36,23 +25,6 @@ struct CodeGroupRef {
   std::vector<double> sigma_m;
   DdCodeFactor* factor = nullptr;
   ceres::ResidualBlockId id = nullptr;
-};
-
-// Hold constraint of a fixed DD ambiguity: r = (N_i - N_ref - z) / sigma.
-class AmbiguityHold : public ceres::SizedCostFunction<1, 1, 1> {
- public:
-  AmbiguityHold(double z, double sigma) : z_(z), w_(1.0 / sigma) {}
-  bool Evaluate(double const* const* x, double* r, double** j) const override {
-    r[0] = w_ * (x[0][0] - x[1][0] - z_);
-    if (j) {
-      if (j[0]) j[0][0] = w_;
-      if (j[1]) j[1][0] = -w_;
-    }
-    return true;
-  }
-
- private:
-  double z_, w_;
 };
 
 std::vector<DdSatellite> ddSatellites(const std::vector<const SignalSd*>& sigs, const std::vector<double>& sigma,
@@ -78,14 +50,6 @@ Eigen::VectorXd normalised(const Eigen::VectorXd& raw, const std::vector<double>
   return n;
 }
 
-// Bootstrapped success rate from the conditional variances of the decorrelated ambiguities
-// (Teunissen 1998): P = prod_i (2 Phi(1 / (2 sqrt(D_i))) - 1) = prod_i erf(1 / (2 sqrt(2 D_i))).
-double successRate(const Eigen::VectorXd& D) {
-  double p = 1.0;
-  for (int i = 0; i < D.size(); ++i) p *= std::erf(1.0 / (2.0 * std::sqrt(2.0 * std::max(D(i), 1e-12))));
-  return p;
-}
-
 }  // namespace
 
 RtkEstimator::RtkEstimator(RtkOptions opt, const gnss::NavData& nav, const Eigen::Vector3d& base_pos)
@@ -94,29 +58,63 @@ RtkEstimator::RtkEstimator(RtkOptions opt, const gnss::NavData& nav, const Eigen
   R_enu_ecef_ = rotEcefToEnu(g.lat, g.lon);
 }
 
+void RtkEstimator::setGlonassChannels(const std::map<int, int>& rover, const std::map<int, int>& base) {
+  rover_slips_ = gnss::CycleSlipDetector({}, rover);
+  base_slips_ = gnss::CycleSlipDetector({}, base);
+}
+
 void RtkEstimator::updateArcs(const gnss::SdEpoch& sd, double dt) {
+  std::map<std::pair<SatId, char>, bool> slipped;
   for (const SignalSd& s : sd.signals) {
     ArcState& a = arcs_[{s.sat, s.band}];
     const double gap = a.have ? sd.time - a.last_t : 1e9;
-    bool slip = !a.have || s.rover_lli || s.base_lli || gap > std::max(5.0, 3.0 * dt);
-    // Doppler-versus-phase: the SD phase change (m) must follow the rover range-rate change
-    // measured by Doppler (RINEX: lambda * dPhi ~ -lambda * D dt); the base is static and its
-    // own rate is removed in the single difference, so compare against the code-predicted trend.
-    if (!slip && std::isfinite(s.rover_doppler_hz) && a.last_range_rate != 0.0) {
-      const double rate = -s.rover_doppler_hz * s.wavelength_m;
-      const double dphase = s.phase_m - a.last_phase_m;
-      const double dcode = s.code_m - a.last_code_m;
-      // Phase and code changes agree to code noise; a slip of k cycles shows as k lambda.
-      (void)rate;
-      if (std::abs(dphase - dcode) > 5.0 + 0.5 * gap) slip = true;
-    }
+    // The detectors (cycle_slip.h: LLI, half cycle, gap, geometry-free, Melbourne-Wubbena,
+    // Doppler-phase) run on each receiver; a new arc in either is a new SD ambiguity.
+    const int rover_arc = rover_slips_.arcId(s.sat, s.band, s.attr);
+    const int base_arc = base_slips_.arcId(s.sat, s.band, s.attr);
+    const bool slip = !a.have || gap > std::max(5.0, 3.0 * dt) || rover_arc != a.rover_arc || base_arc != a.base_arc;
     if (slip && a.have) ++a.arc;
     a.have = true;
     a.last_t = sd.time;
-    a.last_phase_m = s.phase_m;
-    a.last_code_m = s.code_m;
-    a.last_range_rate = std::isfinite(s.rover_doppler_hz) ? -s.rover_doppler_hz * s.wavelength_m : 0.0;
-    cmp_.update(s.sat, s.band, sd.time, s.rover_code_m, s.rover_phase_cyc * s.wavelength_m, slip);
+    a.rover_arc = rover_arc;
+    a.base_arc = base_arc;
+    slipped[{s.sat, s.band}] = slip;
+  }
+
+  // Dual-frequency ionosphere change on the rover for the CMP model, from the epoch difference
+  // of GF = lambda_a Phi_a - lambda_b Phi_b = -I_a (1 - f_a^2 / f_b^2) + const (no slip on
+  // either signal); I on band x is I_a f_a^2 / f_x^2. Single-frequency satellites get NaN and
+  // CmpTracker removes the slow trend instead.
+  std::map<SatId, std::pair<const SignalSd*, const SignalSd*>> pairs;
+  for (const SignalSd& s : sd.signals) {
+    auto& pr = pairs[s.sat];
+    if (!pr.first) pr.first = &s;
+    else if (!pr.second && s.band != pr.first->band) pr.second = &s;
+  }
+  std::map<SatId, double> d_iono_first;  // dI on the satellite's first band, m
+  for (const auto& [sat, pr] : pairs) {
+    if (!pr.second) {
+      last_gf_.erase(sat);
+      continue;
+    }
+    const SignalSd& x = *pr.first;
+    const SignalSd& y = *pr.second;
+    const double gf = x.rover_phase_cyc * x.wavelength_m - y.rover_phase_cyc * y.wavelength_m;
+    const double k = 1.0 - (x.freq_hz * x.freq_hz) / (y.freq_hz * y.freq_hz);
+    const auto it = last_gf_.find(sat);
+    if (it != last_gf_.end() && !slipped[{sat, x.band}] && !slipped[{sat, y.band}] && std::isfinite(gf) && k != 0.0)
+      d_iono_first[sat] = -(gf - it->second) / k;
+    last_gf_[sat] = gf;
+  }
+
+  for (const SignalSd& s : sd.signals) {
+    double d_iono = gnss::kNaN;
+    if (auto it = d_iono_first.find(s.sat); it != d_iono_first.end()) {
+      const double fa = pairs[s.sat].first->freq_hz;
+      d_iono = it->second * (fa * fa) / (s.freq_hz * s.freq_hz);
+    }
+    cmp_.update(s.sat, s.band, sd.time, s.rover_code_m, s.rover_phase_cyc * s.wavelength_m,
+                slipped[{s.sat, s.band}], d_iono);
   }
 }
 
@@ -164,10 +162,16 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
     if (dt <= 0.0 || dt > opt_.max_gap_s || (p0 - apriori).norm() > 100.0) {
       window_.reset();
       arcs_.clear();
+      last_gf_.clear();
       prev = nullptr;
       p0 = apriori;
       dt = 0.0;
     }
+  }
+  rover_slips_.process(rover);
+  if (base.time > last_base_time_) {  // a base epoch paired twice is tested once
+    base_slips_.process(base);
+    last_base_time_ = base.time;
   }
   const gnss::SdEpoch sd = gnss::singleDifferences(rover, base, age_s, nav_, base_pos_, p0, opt_.sd);
   updateArcs(sd, dt);
@@ -286,117 +290,6 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
   if (out.valid) resolve(out, phase_groups);
   window_.marginalizeOld();
   return out;
-}
-
-void RtkEstimator::resolve(RtkEpochResult& out, const std::vector<PhaseGroupRef>& groups) {
-  // Covariance of the window: H^-1 over every variable block (tangent = ambient here).
-  const std::vector<double*> blocks = window_.variableBlocks();
-  std::map<const double*, int> offset;
-  int n = 0;
-  for (double* b : blocks) {
-    offset[b] = n;
-    n += window_.problem().ParameterBlockSize(b);
-  }
-  const Eigen::MatrixXd H = informationMatrix(window_.problem(), blocks);
-  Eigen::LDLT<Eigen::MatrixXd> ldlt(H);
-  if (ldlt.info() != Eigen::Success) return;
-  EpochState& s = *window_.latest();
-  const int ip = offset[s.p];
-
-  // DD ambiguities of the fixable groups: a = N_i - N_ref.
-  struct Dd {
-    int i, ref;        // offsets of N_i, N_ref
-    double el;
-    int epochs;
-    const PhaseGroupRef* g;
-    std::size_t k;     // index in the group
-  };
-  std::vector<Dd> dds;
-  for (const auto& g : groups) {
-    if (!g.factor || !g.fixable) continue;
-    for (std::size_t k = 1; k < g.ambs.size(); ++k)
-      dds.push_back({offset[g.ambs[k]->value], offset[g.ambs[0]->value], g.sigs[k]->el, g.ambs[k]->epochs, &g, k});
-  }
-  const int m = static_cast<int>(dds.size());
-  if (m < opt_.min_fixed) return;
-  // Columns of Sigma needed: position and the ambiguities involved. Sigma = H^-1 e_j.
-  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(n, 3 + m);
-  for (int j = 0; j < 3; ++j) E(ip + j, j) = 1.0;
-  for (int j = 0; j < m; ++j) {
-    E(dds[static_cast<std::size_t>(j)].i, 3 + j) = 1.0;
-    E(dds[static_cast<std::size_t>(j)].ref, 3 + j) = -1.0;
-  }
-  const Eigen::MatrixXd S = ldlt.solve(E);       // n x (3+m) = Sigma D^T
-  const Eigen::MatrixXd C = E.transpose() * S;   // covariance of [p, a]
-  Eigen::VectorXd a(m);
-  for (int j = 0; j < m; ++j) {
-    const auto& d = dds[static_cast<std::size_t>(j)];
-    a(j) = d.g->ambs[d.k]->value[0] - d.g->ambs[0]->value[0];
-  }
-  out.pos_cov = C.topLeftCorner(3, 3);
-
-  // Partial fixing: drop the weakest ambiguity (low elevation, short arc, large variance) until
-  // the subset passes the ratio test and the success-rate bound.
-  std::vector<int> subset(static_cast<std::size_t>(m));
-  for (int j = 0; j < m; ++j) subset[static_cast<std::size_t>(j)] = j;
-  auto score = [&](int j) {
-    const auto& d = dds[static_cast<std::size_t>(j)];
-    const double var = C(3 + j, 3 + j);
-    return (d.el < opt_.min_fix_elevation_deg * kDeg ? 100.0 : 0.0) + (d.epochs < 3 ? 10.0 : 0.0) + var;
-  };
-  std::stable_sort(subset.begin(), subset.end(), [&](int x, int y) { return score(x) < score(y); });
-  while (static_cast<int>(subset.size()) >= opt_.min_fixed) {
-    const int k = static_cast<int>(subset.size());
-    Eigen::VectorXd as(k);
-    Eigen::MatrixXd Qs(k, k);
-    for (int i = 0; i < k; ++i) {
-      as(i) = a(subset[static_cast<std::size_t>(i)]);
-      for (int j = 0; j < k; ++j) Qs(i, j) = C(3 + subset[static_cast<std::size_t>(i)], 3 + subset[static_cast<std::size_t>(j)]);
-    }
-    const gnss::LambdaResult lr = gnss::lambdaSearch(as, Qs, 2);
-    if (lr.ok && lr.sq_norms.size() == 2) {
-      const double ratio = lr.sq_norms(1) / std::max(lr.sq_norms(0), 1e-12);
-      if (ratio >= opt_.ratio_threshold && successRate(lr.D) >= opt_.min_success_rate) {
-        const Eigen::VectorXd z = lr.candidates.col(0);
-        // Fixed position: p - Q_pa Q_aa^-1 (a - z).
-        Eigen::MatrixXd Qpa(3, k);
-        for (int j = 0; j < k; ++j) Qpa.col(j) = C.block(0, 3 + subset[static_cast<std::size_t>(j)], 3, 1);
-        const Eigen::LDLT<Eigen::MatrixXd> qaa(Qs);
-        const Eigen::Vector3d p_fix = out.pos - Qpa * qaa.solve(as - z);
-        // Validation: the fixed DD phase residuals stay within their noise.
-        bool ok = true;
-        for (int j = 0; j < k && ok; ++j) {
-          const auto& d = dds[static_cast<std::size_t>(subset[static_cast<std::size_t>(j)])];
-          const auto& g = *d.g;
-          Eigen::VectorXd amb(static_cast<int>(g.ambs.size()));
-          for (std::size_t i = 0; i < g.ambs.size(); ++i) amb(static_cast<int>(i)) = g.ambs[i]->value[0];
-          amb(static_cast<int>(d.k)) = amb(0) + z(j);
-          const double r = g.factor->rawResiduals(p_fix, amb)(static_cast<int>(d.k) - 1);
-          const double sig = std::sqrt(g.sigma_m[0] * g.sigma_m[0] + g.sigma_m[d.k] * g.sigma_m[d.k]);
-          ok = std::abs(r) <= opt_.validation_sigma * sig;
-        }
-        if (ok) {
-          out.quality = 1;
-          out.pos = p_fix;
-          out.pos_cov = out.pos_cov - Qpa * qaa.solve(Qpa.transpose());
-          out.ratio = ratio;
-          out.num_fixed = k;
-          if (opt_.fix_and_hold)
-            for (int j = 0; j < k; ++j) {
-              const auto& d = dds[static_cast<std::size_t>(subset[static_cast<std::size_t>(j)])];
-              Ambiguity* ai = d.g->ambs[d.k];
-              if (ai->held) continue;
-              window_.problem().AddResidualBlock(new AmbiguityHold(z(j), opt_.hold_sigma_cyc), nullptr, ai->value,
-                                                 d.g->ambs[0]->value);
-              ai->held = true;
-            }
-          return;
-        }
-      }
-      out.ratio = std::max(out.ratio, ratio);
-    }
-    subset.pop_back();
-  }
 }
 
 }  // namespace canyon::estimator

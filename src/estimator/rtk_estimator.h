@@ -3,6 +3,7 @@
 // DD code and phase groups (one per system and band), Doppler, a constant-velocity motion model,
 // a Ceres solve with residual-based outlier rejection, and integer ambiguity resolution of the
 // window's float ambiguities with partial fixing and validation (optionally fix-and-hold).
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -10,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "estimator/gnss_window.h"
+#include "gnss/cycle_slip.h"
 #include "gnss/ephemeris.h"
 #include "gnss/observation.h"
 #include "gnss/single_difference.h"
@@ -38,6 +40,8 @@ struct RtkOptions {
   bool fix_and_hold = true;          ///< constrain validated fixes in later epochs
   double hold_sigma_cyc = 0.02;      ///< sigma of the hold constraint, cycles
   double validation_sigma = 4.0;     ///< fixed phase residual bound, sigma
+  int max_validation_rounds = 3;     ///< a refused fix loses its worst ambiguity and retries
+  bool wide_lane_first = false;      ///< try wide lane first, then all; default: all, then wide lane
   gnss::StochasticOptions stochastic;
   gnss::SdOptions sd;
 };
@@ -61,6 +65,10 @@ class RtkEstimator {
  public:
   RtkEstimator(RtkOptions opt, const gnss::NavData& nav, const Eigen::Vector3d& base_pos);
 
+  /// GLONASS frequency channels (slot -> k, from the RINEX headers) for the slip detectors'
+  /// geometry-free and Melbourne-Wubbena tests on GLONASS; call before the first epoch.
+  void setGlonassChannels(const std::map<int, int>& rover, const std::map<int, int>& base);
+
   /// One rover epoch with its paired base epoch; `apriori` is e.g. the SPP position (needed
   /// before the window has a state).
   RtkEpochResult process(const gnss::ObsEpoch& rover, const gnss::ObsEpoch& base, double age_s,
@@ -68,11 +76,9 @@ class RtkEstimator {
 
  private:
   struct ArcState {
-    int arc = 0;
+    int arc = 0;                     // SD arc: +1 whenever the rover or base arc changes
     GpsTime last_t;
-    double last_phase_m = 0.0;       // rover - base SD phase, m
-    double last_code_m = 0.0;
-    double last_range_rate = 0.0;    // from Doppler, m/s (rover)
+    int rover_arc = -1, base_arc = -1;  // the detectors' arc ids at the last epoch
     bool have = false;
   };
   void updateArcs(const gnss::SdEpoch& sd, double dt);
@@ -87,6 +93,9 @@ class RtkEstimator {
   GnssWindow window_;
   gnss::CmpTracker cmp_;
   std::map<std::pair<gnss::SatId, char>, ArcState> arcs_;
+  gnss::CycleSlipDetector rover_slips_, base_slips_;
+  GpsTime last_base_time_{std::numeric_limits<int64_t>::min()};
+  std::map<gnss::SatId, double> last_gf_;  // rover geometry-free phase, m (CMP ionosphere)
 };
 
 }  // namespace canyon::estimator

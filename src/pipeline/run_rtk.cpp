@@ -34,6 +34,7 @@ RunStats runRtk(const SolveConfig& cfg, const GnssInputs& in, SolutionWriter& ou
   ro.stochastic.model = gnss::parseStochasticModel(cfg.stochastic);
   ro.stochastic.cmp_formula = cfg.cmp_formula == "paper" ? gnss::CmpFormula::Paper : gnss::CmpFormula::Rms;
   estimator::RtkEstimator rtk(ro, in.nav, base_pos);
+  rtk.setGlonassChannels(in.rover.header.glonass_slots, in.base->header.glonass_slots);
   gnss::BaseAligner aligner(in.base->epochs, cfg.pair_tolerance_s, ro.max_age_s);
   const gnss::SppOptions spp_opt = sppOptionsFor(cfg);
 
@@ -53,7 +54,7 @@ RunStats runRtk(const SolveConfig& cfg, const GnssInputs& in, SolutionWriter& ou
                                  spp.has_velocity ? std::optional<Eigen::Vector3d>(spp.vel) : std::nullopt);
       st.rejected_obs += static_cast<std::size_t>(r.rejected);
       if (r.valid) {
-        e.time = r.time;
+        e.time = receptionTime(spp);
         e.quality = static_cast<Quality>(r.quality);
         e.pos = r.pos;
         e.pos_cov = r.pos_cov;

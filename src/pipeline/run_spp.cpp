@@ -1,5 +1,6 @@
 #include "pipeline/run_spp.h"
 
+#include "common/geodesy.h"
 #include "common/progress.h"
 #include "gnss/spp.h"
 #include "gnss/spp_filter.h"
@@ -13,9 +14,15 @@ gnss::SppOptions sppOptionsFor(const SolveConfig& cfg) {
   return o;
 }
 
+GpsTime receptionTime(const gnss::SppSolution& s) {
+  for (int k = 0; k < gnss::kNumSystems; ++k)
+    if (s.clock_valid[k]) return s.time - s.clock_m[static_cast<std::size_t>(k)] / kSpeedOfLight;
+  return s.time;
+}
+
 SolutionEpoch toSolutionEpoch(const gnss::SppSolution& s) {
   SolutionEpoch e;
-  e.time = s.time;
+  e.time = receptionTime(s);
   e.quality = Quality::Single;
   e.pos = s.pos;
   e.pos_cov = s.pos_cov;

@@ -10,6 +10,11 @@
 namespace canyon::pipeline {
 
 gnss::SppOptions sppOptionsFor(const SolveConfig& cfg);
+/// The epoch's GPS time: the receiver time tag minus the receiver clock offset of the first
+/// system with a clock (GPS when present), as RTKLIB writes it. Receivers that steer their time
+/// tags only every few minutes (the GEONET ones by up to 2 ms) would otherwise not line up with
+/// truth or with other tools' solutions.
+GpsTime receptionTime(const gnss::SppSolution& s);
 SolutionEpoch toSolutionEpoch(const gnss::SppSolution& s);
 
 /// Solves every rover epoch and writes each solution; returns the counts.

@@ -79,6 +79,8 @@ void SolveConfig::bind(config::Registry& r) {
   r.add("rtk.fix_and_hold", rtk.fix_and_hold, "hold validated fixes as constraints");
   r.add("rtk.hold_sigma_cyc", rtk.hold_sigma_cyc, "cycles", "sigma of a hold constraint");
   r.add("rtk.validation_sigma", rtk.validation_sigma, "", "fixed phase residual bound, sigma");
+  r.add("rtk.max_validation_rounds", rtk.max_validation_rounds, "", "retries after a refused fix, each without the worst ambiguity");
+  r.add("rtk.wide_lane_first", rtk.wide_lane_first, "try the wide-lane-first search before the full set");
   r.add("rtk.sigma0_code_m", rtk.stochastic.sigma0_code_m, "m", "zenith code sigma of the stochastic model");
   r.add("rtk.sigma0_phase_m", rtk.stochastic.sigma0_phase_m, "m", "zenith phase sigma of the stochastic model");
   r.add("rtk.cmp_window", rtk.stochastic.cmp_window, "epochs", "CMP running window");
