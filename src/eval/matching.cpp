@@ -1,5 +1,7 @@
 #include "eval/matching.h"
 
+#include <stdexcept>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -180,6 +182,14 @@ Eigen::Vector3d parseTruthPoint(const std::string& text) {
   if (std::abs(v[0]) > 90.0 || std::abs(v[1]) > 360.0 || std::abs(v[2]) > 1e7)
     throw UsageError(fmt::format("--truth-point '{}': latitude, longitude or height out of range", text));
   return geodeticToEcef({v[0] * kDeg, v[1] * kDeg, v[2]});
+}
+
+void moveTruthToLeverArm(std::vector<SolutionEpoch>& truth, const Eigen::Vector3d& lever_b) {
+  for (auto& t : truth) {
+    if (!t.has_attitude) throw std::invalid_argument("the truth has no attitude, so a lever arm cannot be applied");
+    const Geodetic g = ecefToGeodetic(t.pos);
+    t.pos += rotEcefToEnu(g.lat, g.lon).transpose() * (t.q_enu_body * lever_b);
+  }
 }
 
 }  // namespace canyon

@@ -63,4 +63,10 @@ MatchResult matchToPoint(const std::vector<SolutionEpoch>& solution, const Eigen
 /// UsageError naming the text if it is not three numbers in range.
 Eigen::Vector3d parseTruthPoint(const std::string& lat_lon_h);
 
+/// Moves each truth epoch from the body origin to a point at lever_b in the body frame (e.g. the
+/// GNSS antenna, so that spp/rtk solutions, which are antenna positions, can be scored against
+/// a body truth): p' = p + R_ecef_enu(p) R_enu_body l_b. Throws std::invalid_argument if an
+/// epoch has no attitude.
+void moveTruthToLeverArm(std::vector<SolutionEpoch>& truth, const Eigen::Vector3d& lever_b);
+
 }  // namespace canyon
