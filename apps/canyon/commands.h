@@ -20,5 +20,6 @@ struct Command {
 Command addSolveCommand(CLI::App& root);
 Command addEvalCommand(CLI::App& root);
 Command addDemoCommand(CLI::App& root);
+Command addSimulateCommand(CLI::App& root);
 
 }  // namespace canyon::app

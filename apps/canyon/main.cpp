@@ -13,7 +13,8 @@ int main(int argc, char** argv) {
   CLI::App root{"canyon: tightly coupled GNSS RTK / INS / stereo-vision navigation for urban canyons"};
   root.require_subcommand(1);
   root.set_version_flag("--version", "canyon 0.1.0");
-  const Command commands[] = {addSolveCommand(root), addEvalCommand(root), addDemoCommand(root)};
+  const Command commands[] = {addSolveCommand(root), addEvalCommand(root), addDemoCommand(root),
+                              addSimulateCommand(root)};
   try {
     root.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

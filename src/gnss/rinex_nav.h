@@ -8,7 +8,8 @@
 // SBAS and IRNSS records are skipped and counted in NavData::skipped_records. RINEX 4 is refused.
 // Writing: 3.04 mixed, GPS/Galileo/BeiDou/QZSS/GLONASS records in the order of NavData, each
 // number as a 19-column E field with 12 decimals (read -> write -> read keeps every field to
-// that precision; epochs are whole seconds in RINEX 3).
+// that precision; epochs are whole seconds in RINEX 3). The header date (PGM / RUN BY / DATE) is
+// the earliest record epoch in UTC, not the time of writing: same records, same bytes.
 #include <iosfwd>
 #include <string>
 

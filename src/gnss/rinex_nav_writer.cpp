@@ -1,7 +1,8 @@
 // RINEX 3.04 mixed navigation writer. Numbers are D19.12 fields (written with 'E', as most
 // RINEX 3 writers do), so that read -> write -> read keeps every value to 13 significant digits.
+#include <algorithm>
 #include <cmath>
-#include <ctime>
+#include <cstdint>
 #include <fstream>
 #include <ostream>
 #include <stdexcept>
@@ -43,15 +44,26 @@ void orbit(std::ostream& out, double a, double b, double c, double d) {
   out << "    " << num(a) << num(b) << num(c) << num(d) << '\n';
 }
 
+/// UTC date of the earliest toe (1980-01-06 without records), floored to the second.
+CalendarTime dataDate(const NavData& nav) {
+  GpsTime first{INT64_MAX};
+  for (const auto& e : nav.kepler) first = std::min(first, e.toe);
+  for (const auto& g : nav.glonass) first = std::min(first, g.toe);
+  if (first.ns == INT64_MAX) first = GpsTime{};
+  const GpsTime utc = first - static_cast<double>(leapSecondsAtGps(first));
+  int64_t sec = utc.ns / kNsPerSec;
+  if (utc.ns % kNsPerSec < 0) --sec;
+  return GpsTime{sec * kNsPerSec}.calendar();
+}
+
 void writeHeader(std::ostream& out, const NavData& nav) {
   out << headerLine(fmt::format("{:9.2f}{:11}{:<20}{:<20}", 3.04, "", "N: GNSS NAV DATA", "M: MIXED"),
                     "RINEX VERSION / TYPE");
-  std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  out << headerLine(fmt::format("{:<20}{:<20}{:04d}{:02d}{:02d} {:02d}{:02d}{:02d} UTC", "canyon", "",
-                                tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min,
-                                tm.tm_sec),
+  // The date is derived from the data (the earliest record epoch, UTC), never the wall clock,
+  // so that the same records give byte-identical files (the simulator relies on it).
+  const CalendarTime d = dataDate(nav);
+  out << headerLine(fmt::format("{:<20}{:<20}{:04d}{:02d}{:02d} {:02d}{:02d}{:02d} UTC", "canyon", "", d.year,
+                                d.month, d.day, d.hour, d.minute, static_cast<int>(d.second)),
                     "PGM / RUN BY / DATE");
   auto iono = [&](const char* kind, const double* v, int n) {
     std::string body = fmt::format("{:<4} ", kind);

@@ -159,6 +159,9 @@ std::string Scenario::validate() const {
 
   const auto& g = gnss;
   c(g.rate_hz > 0.0 && g.rate_hz <= 100.0, "gnss.rate_hz", "must be in (0, 100]");
+  c(std::fmod(1e9 / g.rate_hz, 1.0) == 0.0, "gnss.rate_hz", "must give a whole number of nanoseconds per epoch");
+  c(g.base_rate_hz == 0.0 || (g.base_rate_hz > 0.0 && g.base_rate_hz <= 100.0 && std::fmod(1e9 / g.base_rate_hz, 1.0) == 0.0),
+    "gnss.base_rate_hz", "must be 0 or in (0, 100] with a whole number of nanoseconds per epoch");
   c(!g.systems.empty(), "gnss.systems", "must not be empty");
   for (const auto& sys : g.systems)
     c(sys == "G" || sys == "R" || sys == "E" || sys == "C" || sys == "J", "gnss.systems", "entries must be G R E C or J");
@@ -171,6 +174,12 @@ std::string Scenario::validate() const {
     "gnss.cycle_slips.nlos_probability", "must be in [0, 1]");
   c(g.cycle_slips.rate_per_min >= 0.0, "gnss.cycle_slips.rate_per_min", "must be >= 0");
   c(g.nlos.max_excess_m > 0.0, "gnss.nlos.max_excess_m", "must be > 0");
+  c(g.multipath.code_sigma_m >= 0.0 && g.multipath.carrier_sigma_m >= 0.0, "gnss.multipath.code_sigma_m", "sigmas must be >= 0");
+  c(g.thermal_noise.code_sigma_m >= 0.0 && g.thermal_noise.carrier_sigma_m >= 0.0 && g.thermal_noise.doppler_sigma_mps >= 0.0,
+    "gnss.thermal_noise.code_sigma_m", "sigmas must be >= 0");
+  c(std::isfinite(g.clock.bias_s) && std::abs(g.clock.bias_s) < 1e-3, "gnss.clock.bias_s", "must be within +-1 ms");
+  c(std::isfinite(g.clock.drift_sps) && std::abs(g.clock.drift_sps) < 1e-5, "gnss.clock.drift_sps", "must be within +-1e-5");
+  c(g.clock.phase_noise >= 0.0 && g.clock.drift_noise >= 0.0, "gnss.clock.phase_noise", "noises must be >= 0");
   return c.error;
 }
 

@@ -149,7 +149,9 @@ struct GnssClockSpec {
 };
 struct GnssIonoSpec {
   bool enabled = true;
-  double scale = 1.0;                 ///< multiplier on the Klobuchar delay
+  /// True delay = scale x Klobuchar: the broadcast model removes only 1/scale of it (Klobuchar
+  /// typically corrects 50-70 % of the real delay), so receivers see a realistic residual.
+  double scale = 1.5;                 ///< multiplier on the Klobuchar delay
   double gradient_mm_per_km = 2.0;    ///< mm/km, zenith delay difference rover-base
 };
 struct GnssTropoSpec {
@@ -167,7 +169,9 @@ struct GnssNlosSpec {
   bool enabled = true;
   double attenuation_db = 10.0;       ///< dB, C/N0 loss of a reflected-only signal
   double max_excess_m = 150.0;        ///< m, reflections with longer extra path are dropped
-  double diffraction_db = 15.0;       ///< dB, C/N0 loss of a blocked signal with no reflection
+  /// dB, C/N0 loss of a blocked signal with no reflection (diffraction over the roof edge); it is
+  /// tracked only if the C/N0 stays above the threshold, which with the defaults never happens.
+  double diffraction_db = 25.0;
 };
 struct GnssThermalSpec {
   bool enabled = true;
@@ -184,7 +188,11 @@ struct GnssSlipSpec {
 };
 
 struct GnssSpec {
-  double rate_hz = 10.0;                                       ///< Hz, epoch rate
+  double rate_hz = 10.0;                                       ///< Hz, rover epoch rate
+  double base_rate_hz = 0.0;                                   ///< Hz, reference epochs; 0: rate_hz
+  /// RINEX navigation file with the orbits (relative paths from the working directory); empty:
+  /// nominal GPS, GLONASS, Galileo, BeiDou and QZSS constellations (gnss_constellation.h).
+  std::string nav_file;
   std::vector<std::string> systems = {"G", "R", "E", "C", "J"};  ///< constellations
   double elevation_mask_deg = 5.0;                             ///< deg, not tracked below
   Eigen::Vector3d antenna_lever_arm_b = {0.0, 0.0, 0.45};     ///< m, antenna in the body frame

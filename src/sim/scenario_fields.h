@@ -130,7 +130,9 @@ void visitScenario(V& v, Scenario& s) {
   });
   v.section("gnss", "GNSS receivers and error sources", [&] {
     auto& g = s.gnss;
-    v.value("rate_hz", g.rate_hz, "Hz", "epoch rate");
+    v.value("rate_hz", g.rate_hz, "Hz", "rover epoch rate");
+    v.value("base_rate_hz", g.base_rate_hz, "Hz", "reference-station epoch rate; 0: rate_hz");
+    v.value("nav_file", g.nav_file, "", "RINEX navigation file with the orbits; empty: nominal constellations");
     v.value("systems", g.systems, "", "constellations (G R E C J)");
     v.value("elevation_mask_deg", g.elevation_mask_deg, "deg", "not tracked below");
     v.value("antenna_lever_arm_b", g.antenna_lever_arm_b, "m", "antenna in the body frame");

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "common/diagnostics.h"
+#include "sim/gnss_dataset.h"
 #include "sim/world.h"
 
 namespace canyon::sim {
@@ -30,9 +31,10 @@ void simulate(const Scenario& scenario, uint64_t seed, const std::string& out_di
   writeTruth(world, out_dir);
   report("truth", 1.0);
 
-  // GNSS: DIR/gnss/ (rover.obs, base.obs, nav.rnx, sky.csv) is written here by the GNSS
-  // synthesis from `world` (city for line of sight and reflections, trajectory and
-  // antennaEcef() for the rover, base_station_ecef, scenario.gnss for the error sources).
+  // GNSS: DIR/gnss/ (rover.obs, base.obs, nav.rnx, sky.csv), gnss_dataset.h.
+  report("gnss", 0.0);
+  const GnssStats gnss = writeGnss(world, out_dir, progress);
+  report("gnss", 1.0);
 
   const CameraStats cams = writeCameras(world, out_dir, progress);
   if (summary) {
@@ -40,6 +42,7 @@ void simulate(const Scenario& scenario, uint64_t seed, const std::string& out_di
     summary->truth_rows = static_cast<std::size_t>(std::llround(scenario.duration_s * kTruthRate_hz));
     summary->objects = world.traffic.objects().size();
     summary->cameras = cams;
+    summary->gnss = gnss;
     summary->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "sim/dataset_writer.h"
+#include "sim/gnss_dataset.h"
 #include "sim/scenario.h"
 
 namespace canyon::sim {
@@ -16,6 +17,7 @@ struct SimulationSummary {
   std::size_t truth_rows = 0;
   std::size_t objects = 0;   ///< traffic objects in the world
   CameraStats cameras;
+  GnssStats gnss;
   double seconds = 0.0;      ///< wall time of the whole run
 };
 

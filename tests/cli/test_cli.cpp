@@ -153,3 +153,33 @@ TEST(Cli, SolveWritesEveryFormatAndEvalReadsThem) {
   EXPECT_EQ(run("eval --truth-point 95,139.61,70 --solution " + (d / "r.pos").string()).rc, 2);
   EXPECT_EQ(run("eval --truth " + malformed("trajectory/empty.pos") + " --solution " + (d / "r.pos").string()).rc, 3);
 }
+
+TEST(Cli, SimulateWritesADatasetFolder) {
+  const fs::path dir = tmpDir() / "sim_open_sky";
+  fs::remove_all(dir);
+  const CliRun r = run("simulate --scenario open-sky --duration 1 --seed 2 --out " + dir.string());
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("canyon simulate: open-sky"), std::string::npos) << r.out;
+  for (const char* f : {"scenario.yaml", "calib.yaml", "truth.csv", "imu0/data.csv", "cam0/data.csv", "gnss/rover.obs",
+                        "gnss/base.obs", "gnss/nav.rnx", "gnss/sky.csv"})
+    EXPECT_TRUE(fs::is_regular_file(dir / f)) << f;
+  // The simulated observations solve.
+  const CliRun s = run("solve --mode spp --rover " + (dir / "gnss/rover.obs").string() + " --nav " +
+                       (dir / "gnss/nav.rnx").string() + " --out " + (dir / "spp.pos").string());
+  EXPECT_EQ(s.rc, 0) << s.out;
+  fs::remove_all(dir);
+}
+
+TEST(Cli, SimulateErrors) {
+  const fs::path dir = tmpDir();
+  EXPECT_EQ(run("simulate --scenario no-such-scenario --out " + (dir / "x").string()).rc, 2);
+  EXPECT_EQ(run("simulate --scenario open-sky").rc, 2);  // no --out
+  EXPECT_EQ(run("simulate --duration -3 --out " + (dir / "x").string()).rc, 2);
+  EXPECT_EQ(run("simulate --seed abc --out " + (dir / "x").string()).rc, 2);
+  EXPECT_EQ(run("simulate --scenario " + (dir / "missing.yaml").string() + " --out " + (dir / "x").string()).rc, 3);
+  const fs::path bad = dir / "bad_scenario.yaml";
+  std::ofstream(bad) << "base: open-sky\ngnss:\n  rate_hz: 3\n  nlos:\n    enabld: true\n";
+  const CliRun r = run("simulate --scenario " + bad.string() + " --out " + (dir / "x").string());
+  EXPECT_EQ(r.rc, 3);
+  EXPECT_NE(r.out.find("gnss.nlos.enabld"), std::string::npos) << r.out;
+}
