@@ -1,7 +1,6 @@
 #include "gnss/nav_fields.h"
 
-#include <array>
-#include <charconv>
+#include <algorithm>
 #include <cmath>
 
 namespace canyon::gnss::nav {
@@ -37,60 +36,21 @@ bool LineReader::next(std::string& line) {
   return true;
 }
 
-std::string_view field(std::string_view line, std::size_t start, std::size_t width) {
-  if (start >= line.size()) return {};
-  return line.substr(start, width);
-}
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
-
-bool isBlank(std::string_view s) { return trim(s).empty(); }
-
 bool parseReal(std::string_view f, double& out) {
   f = trim(f);
   out = 0.0;
   if (f.empty()) return true;
-  std::array<char, 40> buf{};
-  if (f.size() >= buf.size()) return false;
-  std::size_t n = 0;
-  for (char c : f) {
-    // Fortran writes the exponent as D; from_chars wants E. A '+' is only valid after the
-    // exponent letter or as the leading sign (dropped, from_chars rejects it).
-    if (c == 'D' || c == 'd') c = 'E';
-    if (c == '+' && n == 0) continue;
-    if (!((c >= '0' && c <= '9') || c == '.' || c == '-' || c == '+' || c == 'E' || c == 'e'))
-      return false;
-    buf[n++] = c;
-  }
-  if (n == 0) return false;
-  double v = 0.0;
-  const auto res = std::from_chars(buf.data(), buf.data() + n, v, std::chars_format::general);
-  if (res.ec != std::errc() || res.ptr != buf.data() + n || !std::isfinite(v)) return false;
-  out = v;
-  return true;
+  if (f.size() >= 40) return false;  // longer than any navigation field
+  // Skip the leading '+' signs; what follows must be a number by itself, sign and all.
+  const std::string_view s = f.substr(std::min(f.find_first_not_of('+'), f.size()));
+  if (s.empty() || s.front() == ' ' || s.front() == '\t') return false;
+  return gnss::parseDouble(s, 0, s.size(), out) == FieldStatus::kValue;
 }
 
 bool parseInt(std::string_view f, int& out, bool blank_ok) {
-  f = trim(f);
   out = 0;
-  if (f.empty()) return blank_ok;
-  bool neg = false;
-  if (f.front() == '-' || f.front() == '+') {
-    neg = f.front() == '-';
-    f.remove_prefix(1);
-  }
-  if (f.empty() || f.size() > 9) return false;
-  int v = 0;
-  for (char c : f) {
-    if (c < '0' || c > '9') return false;
-    v = v * 10 + (c - '0');
-  }
-  out = neg ? -v : v;
-  return true;
+  const FieldStatus st = gnss::parseInt(f, 0, f.size(), out);
+  return st == FieldStatus::kValue || (st == FieldStatus::kBlank && blank_ok);
 }
 
 bool realToInt(double x, int& out) {
@@ -99,9 +59,6 @@ bool realToInt(double x, int& out) {
   return true;
 }
 
-std::string_view headerLabel(std::string_view line) {
-  if (line.size() <= 60) return {};
-  return trim(line.substr(60));
-}
+std::string_view headerLabel(std::string_view line) { return trim(field(line, 60, std::string_view::npos)); }
 
 }  // namespace canyon::gnss::nav

@@ -1,6 +1,7 @@
 #pragma once
-// Fixed-column helpers for the RINEX navigation reader and writer (kept apart from the
-// observation reader's helpers so that the two readers can change independently).
+// What the RINEX navigation reader reads differently from the observation reader. The column
+// helpers themselves (field, trim, isBlank, the number grammar) are those of rinex_common.h;
+// this adds the navigation reader's line reader and its conventions on top of them.
 //
 // RINEX fields are fixed-width Fortran fields: numbers may touch ("-1.2D-05-2.3D-07"), use 'D'
 // as the exponent letter, omit the leading zero (" .89E-04"), or be blank (unknown -> 0).
@@ -9,10 +10,13 @@
 #include <string>
 #include <string_view>
 
+#include "gnss/rinex_common.h"
+
 namespace canyon::gnss::nav {
 
 /// Reads lines with bounded memory: each line is cut at kMaxLine characters (the rest is
-/// discarded), '\r' is dropped, and one line can be pushed back.
+/// discarded), '\r' is dropped, and one line can be pushed back. Unlike gnss::LineReader, a
+/// '\r' is dropped wherever it stands and never ends a line.
 class LineReader {
  public:
   static constexpr std::size_t kMaxLine = 512;
@@ -33,21 +37,19 @@ class LineReader {
   std::size_t line_no_ = 0;
 };
 
-/// Characters [start, start+width) of a line; shorter or empty when the line ends earlier.
-std::string_view field(std::string_view line, std::size_t start, std::size_t width);
-std::string_view trim(std::string_view s);
-bool isBlank(std::string_view s);
-
-/// A real number in Fortran E/D notation. Blank -> 0 and true. False for anything that is not
-/// one finite number filling the trimmed field.
+/// A real number in Fortran E/D notation (gnss::parseDouble). Blank -> 0 and true. False (and
+/// 0) for anything that is not one finite number filling the trimmed field; leading '+' signs
+/// are skipped however many there are.
 bool parseReal(std::string_view f, double& out);
-/// An integer (optional sign, at most 9 digits). Blank -> false unless blank_ok (then 0).
+/// An integer (gnss::parseInt: optional sign, at most 9 digits). Blank -> false unless
+/// blank_ok; `out` is 0 whenever the result is not a value.
 bool parseInt(std::string_view f, int& out, bool blank_ok = false);
 /// A real that must hold an integer value within +-1e9 (IODE, week, health as printed in
 /// RINEX); rounds to the nearest integer. False when out of range.
 bool realToInt(double x, int& out);
 
-/// Label of a header line (columns 61-80, trailing blanks removed).
+/// Label of a header line: from column 61 to the end of the line, trimmed. (gnss::headerLabel
+/// stops at column 80; the navigation reader has always taken the rest of the line.)
 std::string_view headerLabel(std::string_view line);
 
 }  // namespace canyon::gnss::nav

@@ -13,8 +13,6 @@ constexpr std::array<double, 16> kPow10{1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  
 // correctly rounded value, the same strtod would give, at a fraction of its cost.
 constexpr int kExactDigits = 15;
 
-bool isDigit(char c) { return c >= '0' && c <= '9'; }
-
 // Slow path for what the fast paths leave: exponents, long mantissas. `s` is already checked
 // against the grammar, so from_chars sees no "inf"/"nan" and no leading '+'.
 FieldStatus convert(std::string_view s, double& out) {

@@ -5,6 +5,7 @@
 // and writers may omit trailing blanks, so a field can lie partly or wholly past the end of the
 // line. These helpers never read outside the line, never allocate, and tell a blank field from
 // one holding garbage, so that a reader can skip damage with a message instead of misreading it.
+// Both the observation reader and the navigation reader (through nav_fields.h) use them.
 #include <cstddef>
 #include <cstdint>
 #include <istream>
@@ -13,6 +14,9 @@
 #include <string_view>
 
 namespace canyon::gnss {
+
+/// '0'-'9' only (std::isdigit takes an int and depends on the locale).
+inline bool isDigit(char c) { return c >= '0' && c <= '9'; }
 
 /// Outcome of reading one field.
 enum class FieldStatus : uint8_t { kValue, kBlank, kBad };

@@ -11,12 +11,12 @@
 
 #include "gnss/nav_fields.h"
 #include "gnss/nav_records.h"
+#include "gnss/rinex_common.h"
 #include "gnss/rinex_nav.h"
 
 namespace canyon::gnss {
 namespace {
 
-using nav::field;
 using nav::headerLabel;
 using nav::parseInt;
 using nav::parseReal;
@@ -30,8 +30,6 @@ struct Layout {
   char file_sys = ' ';            ///< system letter of the header (column 41), 'M' for mixed
   System rinex2_sys = System::GPS;  ///< RINEX 2: the one system of the file
 };
-
-bool isDigit(char c) { return c >= '0' && c <= '9'; }
 
 /// RINEX 3: "G05 2024 ..."; RINEX 2: " 5 05  4 ..." (I2 PRN, I2 year).
 bool isRecordStart(std::string_view l, const Layout& lay) {
@@ -169,7 +167,7 @@ void NavReader::headerLine(std::string_view line, std::string_view label) {
     if (!parseInt(field(line, 0, 6), leap)) return bad();
     // RINEX 3.04 marks BDT-UTC with "BDS"; BeiDou-only files before 3.04 (e.g. HK SatRef .19b,
     // 3.02) give BDT-UTC as well (4 s in 2019). GPST - UTC = BDT - UTC + 14 s.
-    const bool bds = nav::trim(field(line, 24, 3)) == "BDS" || (lay_.file_sys == 'C' && lay_.version < 3.04);
+    const bool bds = trim(field(line, 24, 3)) == "BDS" || (lay_.file_sys == 'C' && lay_.version < 3.04);
     leap += bds ? 14 : 0;
     if (leap < 0 || leap > 100) return bad();  // checked after the conversion: what is kept re-reads
     nav_.leap_seconds = leap;
@@ -179,7 +177,7 @@ void NavReader::headerLine(std::string_view line, std::string_view label) {
 void NavReader::readBody() {
   std::string line;
   while (lines_.next(line)) {
-    if (nav::isBlank(line)) continue;
+    if (isBlank(line)) continue;
     if (!isRecordStart(line, lay_)) {
       if (!resync_) damaged(lines_.lineNo(), "unexpected line, not a navigation record; skipped");
       resync_ = true;
@@ -244,7 +242,7 @@ void NavReader::readRecord(const std::string& first) {
     ok = parseInt(field(first, 3, 2), c.year) && parseInt(field(first, 6, 2), c.month) &&
          parseInt(field(first, 9, 2), c.day) && parseInt(field(first, 12, 2), c.hour) &&
          parseInt(field(first, 15, 2), c.minute) && parseReal(field(first, 17, 5), c.second) &&
-         !nav::isBlank(field(first, 17, 5));
+         !isBlank(field(first, 17, 5));
     c.year += c.year < 80 ? 2000 : 1900;
   }
   if (!ok || c.year < 1980 || c.year > 2100 || c.month < 1 || c.month > 12 || c.day < 1 ||
