@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "apps/canyon/commands.h"
 #include "apps/canyon/exit_codes.h"
@@ -12,6 +13,7 @@
 #include "pipeline/solve_config.h"
 #include "pipeline/gnss_inputs.h"
 #include "pipeline/run_rtk.h"
+#include "pipeline/run_rtk_ins.h"
 #include "pipeline/run_spp.h"
 #include "solution/writers.h"
 
@@ -64,6 +66,7 @@ void buildConfig(const SolveArgs& a, const CLI::App& cmd, pipeline::SolveConfig&
     if (cfg.input.nav.empty()) cfg.input.nav = {d + "/gnss/nav.rnx"};
     if (cfg.input.imu.empty()) cfg.input.imu = d + "/imu0/data.csv";
     if (cfg.input.camera.empty()) cfg.input.camera = d;
+    if (cfg.input.calib.empty()) cfg.input.calib = d + "/calib.yaml";
   }
   cfg.validate();
 }
@@ -78,24 +81,28 @@ int runSolve(const SolveArgs& a, const CLI::App& cmd) {
     return kExitOk;
   }
   if (a.out.empty()) throw UsageError("--out FILE is required");
-  if (cfg.mode != "spp" && cfg.mode != "rtk")
-    throw UsageError(fmt::format("mode '{}' is not available in this build yet (available: spp, rtk)", cfg.mode));
+  if (cfg.mode != "spp" && cfg.mode != "rtk" && cfg.mode != "rtk-ins")
+    throw UsageError(fmt::format("mode '{}' is not available in this build yet (available: spp, rtk, rtk-ins)", cfg.mode));
   if (!formatForPath(a.out)) throw UsageError(fmt::format("--out {}: unknown extension (use .pos, .csv, .nmea or .tum)", a.out));
 
   Diagnostics diag(cfg.strict);
   diag.setSink([](const Warning& w) { std::fprintf(stderr, "canyon: warning: %s\n", w.toString().c_str()); });
   const pipeline::GnssInputs in = pipeline::loadGnssInputs(cfg, diag);
+  std::optional<pipeline::InsInputs> ins;
+  if (cfg.mode == "rtk-ins") ins = pipeline::loadInsInputs(cfg, diag);
 
   SolutionInfo info;
   info.mode = cfg.mode;
   info.inputs = {cfg.input.rover};
   if (cfg.mode != "spp") info.inputs.push_back(cfg.input.base);
+  if (ins) info.inputs.push_back(cfg.input.imu);
   for (const auto& n : cfg.input.nav) info.inputs.push_back(n);
   info.elevation_mask_deg = cfg.elevation_mask_deg;
   info.systems = reg.get("gnss.systems");
   auto writer = makeSolutionWriter(a.out, info);
-  pipeline::RunStats st =
-      cfg.mode == "spp" ? pipeline::runSpp(cfg, in, *writer) : pipeline::runRtk(cfg, in, *writer);
+  pipeline::RunStats st = cfg.mode == "spp" ? pipeline::runSpp(cfg, in, *writer)
+                           : ins             ? pipeline::runRtkIns(cfg, in, *ins, *writer)
+                                             : pipeline::runRtk(cfg, in, *writer);
   st.warnings = diag.count();
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::fprintf(stderr, "%s\n", summaryLine("solve", cfg.mode, st).c_str());

@@ -1,2 +1,2 @@
 find_package(Ceres 2.1 REQUIRED)
-canyon_module(estimator DEPS canyon::gnss Ceres::ceres)
+canyon_module(estimator DEPS canyon::gnss canyon::imu Ceres::ceres)

@@ -25,6 +25,7 @@ class ScalarPrior : public ceres::SizedCostFunction<1, 1> {
 std::unique_ptr<ceres::Problem> makeProblem() {
   ceres::Problem::Options o;
   o.enable_fast_removal = true;
+  o.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   return std::make_unique<ceres::Problem>(o);
 }
 
@@ -34,12 +35,17 @@ GnssWindow::GnssWindow(int max_epochs) : max_epochs_(std::max(2, max_epochs)), p
 
 GnssWindow::~GnssWindow() = default;
 
-EpochState& GnssWindow::addEpoch(GpsTime t) {
+EpochState& GnssWindow::addEpoch(GpsTime t, bool inertial) {
   auto s = std::make_unique<EpochState>();
   s->time = t;
+  s->inertial = inertial;
   problem_->AddParameterBlock(s->p, 3);
   problem_->AddParameterBlock(s->v, 3);
   problem_->AddParameterBlock(s->d, 1);
+  if (inertial) {
+    problem_->AddParameterBlock(s->q, 4, &quat_);
+    problem_->AddParameterBlock(s->b, 6);
+  }
   epochs_.push_back(std::move(s));
   return *epochs_.back();
 }
@@ -64,6 +70,10 @@ void GnssWindow::marginalizeOld() {
   while (static_cast<int>(epochs_.size()) > max_epochs_) {
     EpochState& old = *epochs_.front();
     std::vector<double*> drop{old.p, old.v, old.d};
+    if (old.inertial) {
+      drop.push_back(old.q);
+      drop.push_back(old.b);
+    }
     // Ambiguities last used at or before the oldest epoch leave with it.
     std::vector<AmbiguityKey> gone;
     for (auto& [k, a] : ambs_)
@@ -89,6 +99,10 @@ std::vector<double*> GnssWindow::variableBlocks() const {
     b.push_back(e->p);
     b.push_back(e->v);
     b.push_back(e->d);
+    if (e->inertial) {
+      b.push_back(e->q);
+      b.push_back(e->b);
+    }
   }
   for (const auto& [k, a] : ambs_) b.push_back(a->value);
   return b;

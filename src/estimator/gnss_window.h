@@ -3,6 +3,10 @@
 // and the fused modes extend with IMU and camera factors.
 //
 // State per epoch k (ECEF): p_k (3, antenna position), v_k (3), d_k (1, receiver clock drift, m/s).
+// Inertial epochs (rtk-ins, inertial_model.h) add q_k (4, attitude body -> local ENU frame w, x y z w,
+// ceres::EigenQuaternionManifold: tangent 3) and b_k (6, gyro and accelerometer biases); their p_k
+// and v_k are then the IMU's (body origin's) position and velocity in ECEF, and the GNSS factors
+// reach the antenna through the lever arm (body_offset_factor.h).
 // Ambiguities: one single-difference ambiguity (cycles) per (satellite, band, arc); an arc ends at
 // a cycle slip or loss of lock. When the window exceeds its size the oldest epoch is marginalized
 // (Schur complement, marginalization.h), together with ambiguities no longer observed.
@@ -24,6 +28,9 @@ struct EpochState {
   double p[3] = {0, 0, 0};
   double v[3] = {0, 0, 0};
   double d[1] = {0};
+  double q[4] = {0, 0, 0, 1};  ///< inertial epochs: q_w_b, Eigen order x y z w
+  double b[6] = {0, 0, 0, 0, 0, 0};  ///< inertial epochs: b_g (rad/s), b_a (m/s^2)
+  bool inertial = false;
 };
 
 struct AmbiguityKey {
@@ -48,8 +55,11 @@ class GnssWindow {
   GnssWindow& operator=(const GnssWindow&) = delete;
 
   ceres::Problem& problem() { return *problem_; }
-  EpochState& addEpoch(GpsTime t);
+  /// A new state; an inertial one also has the q (on the quaternion manifold) and b blocks.
+  EpochState& addEpoch(GpsTime t, bool inertial = false);
+  const ceres::Manifold* quaternionManifold() const { return &quat_; }
   std::deque<std::unique_ptr<EpochState>>& epochs() { return epochs_; }
+  const std::deque<std::unique_ptr<EpochState>>& epochs() const { return epochs_; }
   EpochState* latest() { return epochs_.empty() ? nullptr : epochs_.back().get(); }
   EpochState* previous() { return epochs_.size() < 2 ? nullptr : epochs_[epochs_.size() - 2].get(); }
 
@@ -63,11 +73,13 @@ class GnssWindow {
   /// Drops everything (after a long outage or divergence).
   void reset();
 
-  /// All variable parameter blocks in a fixed order: states oldest first, then ambiguities.
+  /// All variable parameter blocks in a fixed order: states oldest first (p, v, d[, q, b]), then
+  /// ambiguities. Sizes in the information matrix are tangent sizes (q: 3).
   std::vector<double*> variableBlocks() const;
 
  private:
   int max_epochs_;
+  ceres::EigenQuaternionManifold quat_;  // shared by every q block (the problem does not own it)
   std::unique_ptr<ceres::Problem> problem_;
   std::deque<std::unique_ptr<EpochState>> epochs_;
   std::map<AmbiguityKey, std::unique_ptr<Ambiguity>> ambs_;

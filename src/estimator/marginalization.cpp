@@ -6,6 +6,8 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "imu/so3.h"
+
 namespace canyon::estimator {
 namespace {
 
@@ -114,10 +116,18 @@ bool MarginalizationPrior::Evaluate(double const* const* parameters, double* res
       Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(jacobians[i], num_residuals(),
                                                                                          b.ambient_size);
       if (b.manifold) {
-        // d(Minus(x, x0))/dx in ambient coordinates, to first order the pseudo-inverse of PlusJacobian.
+        // d(Minus(x, x0))/dx in ambient coordinates: the tangent derivative T = dMinus(x [+] e, x0)/de
+        // times MinusJacobian(x) (the pseudo-inverse of PlusJacobian). T = I to first order; for
+        // the quaternion manifold it is exact: Minus(x, x0) = phi / 2 with phi = Log(R_x R_x0^T) and
+        // x [+] e turning R_x into Exp(2 e) R_x, so T = Jl^-1(phi) = Jr^-1(-phi).
         Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> mj(b.tangent_size, b.ambient_size);
         if (!b.manifold->MinusJacobian(parameters[i], mj.data())) return false;
-        J = J0_.middleCols(off, b.tangent_size) * mj;
+        if (dynamic_cast<const ceres::EigenQuaternionManifold*>(b.manifold)) {
+          const Eigen::Vector3d phi = 2.0 * dx.segment<3>(off);
+          J = J0_.middleCols(off, 3) * imu::rightJacobianInvSO3(-phi) * mj;
+        } else {
+          J = J0_.middleCols(off, b.tangent_size) * mj;
+        }
       } else {
         J = J0_.middleCols(off, b.tangent_size);
       }

@@ -10,7 +10,9 @@
 //     r(x_k) = r0 + J0 (x_k [-] x_k0),   J0 = S^(1/2) U^T,   r0 = S^(-1/2) U^T g*,   H* = U S U^T,
 // where [-] is the manifold Minus at the linearization point x_k0 (first-estimate Jacobians: J0
 // stays fixed, as in sliding-window filters, which keeps the prior consistent).
-// Jacobians are taken in the tangent space of each block (Manifold::PlusJacobian). Robust losses
+// Jacobians are taken in the tangent space of each block (Manifold::PlusJacobian); the prior's
+// Jacobian of x [-] x0 is exact for ceres::EigenQuaternionManifold (rtk-ins attitudes), first order
+// for other manifolds. Robust losses
 // are applied as Ceres' Corrector would, to first order (scaling by sqrt(rho')).
 //
 // Reference: Sibley et al., "Sliding window filter with application to planetary landing", JFR

@@ -135,37 +135,41 @@ double RtkEstimator::solve(int max_iterations) {
 
 void RtkEstimator::addDoppler(const gnss::SdEpoch& sd, EpochState& s) {
   std::set<SatId> seen;
-  const Eigen::Map<const Eigen::Vector3d> p(s.p);
+  const Eigen::Vector3d p = antenna(s);
   for (const SignalSd& x : sd.signals) {
     if (!std::isfinite(x.rover_doppler_hz) || x.rover_doppler_hz == 0.0 || seen.count(x.sat)) continue;
     seen.insert(x.sat);
     const Eigen::Vector3d u = (x.sat_pos_rover - p).normalized();
     const double sig = opt_.sigma_doppler_mps / std::max(std::sin(x.el), 0.1);
-    window_.problem().AddResidualBlock(
-        new DopplerFactor(u, x.sat_vel, x.sat_clock_drift_mps, -x.rover_doppler_hz * x.wavelength_m, sig),
-        new ceres::HuberLoss(3.0), s.v, s.d);
+    auto* f = new DopplerFactor(u, x.sat_vel, x.sat_clock_drift_mps, -x.rover_doppler_hz * x.wavelength_m, sig);
+    std::vector<double*> blocks = antennaBlocks(s, s.v);
+    blocks.push_back(s.d);
+    window_.problem().AddResidualBlock(atAntenna(f, s, true), new ceres::HuberLoss(3.0), blocks);
   }
 }
 
 RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::ObsEpoch& base, double age_s,
                                      const Eigen::Vector3d& apriori,
-                                     const std::optional<Eigen::Vector3d>& apriori_vel) {
+                                     const std::optional<Eigen::Vector3d>& apriori_vel,
+                                     std::optional<GpsTime> state_time) {
+  const GpsTime ts = state_time.value_or(rover.time);
   RtkEpochResult out;
-  out.time = rover.time;
+  out.time = ts;
   out.age_s = age_s;
   EpochState* prev = window_.latest();
-  double dt = prev ? rover.time - prev->time : 0.0;
+  double dt = prev ? ts - prev->time : 0.0;
   Eigen::Vector3d p0 = apriori;
+  std::optional<EpochState> predicted;  // inertial: the IMU state mechanized to this epoch
   if (prev) {
     p0 = Eigen::Map<const Eigen::Vector3d>(prev->p) + dt * Eigen::Map<const Eigen::Vector3d>(prev->v);
+    if (prev->inertial && dt > 0.0 && (predicted = predictState(*prev, ts))) p0 = antenna(*predicted);
     // A long gap, or a prediction far from the code solution, means the window no longer holds.
     if (dt <= 0.0 || dt > opt_.max_gap_s || (p0 - apriori).norm() > 100.0) {
-      window_.reset();
-      arcs_.clear();
-      last_gf_.clear();
+      resetWindow();
       prev = nullptr;
       p0 = apriori;
       dt = 0.0;
+      predicted.reset();
     }
   }
   rover_slips_.process(rover);
@@ -176,17 +180,7 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
   const gnss::SdEpoch sd = gnss::singleDifferences(rover, base, age_s, nav_, base_pos_, p0, opt_.sd);
   updateArcs(sd, dt);
 
-  EpochState& s = window_.addEpoch(rover.time);
-  Eigen::Map<Eigen::Vector3d>(s.p) = p0;
-  if (prev) {
-    std::copy(prev->v, prev->v + 3, s.v);
-    s.d[0] = prev->d[0];
-    window_.problem().AddResidualBlock(new ConstantVelocityFactor(dt, opt_.q_horizontal, opt_.q_vertical, R_enu_ecef_),
-                                       nullptr, prev->p, prev->v, s.p, s.v);
-    window_.problem().AddResidualBlock(new ClockDriftFactor(dt, opt_.clock_drift_sigma), nullptr, prev->d, s.d);
-  } else if (apriori_vel) {
-    Eigen::Map<Eigen::Vector3d>(s.v) = *apriori_vel;
-  }
+  EpochState& s = addState(ts, prev, dt, p0, predicted, apriori_vel);
   addDoppler(sd, s);
 
   // Groups by system and band; the reference is the highest satellite.
@@ -211,7 +205,7 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
       const AmbiguityKey k{x->sat, x->band, arcs_[{x->sat, x->band}].arc};
       Ambiguity& a = window_.ambiguity(k, (x->phase_m - x->code_m) / x->wavelength_m,
                                        opt_.amb_prior_sigma_m / x->wavelength_m);
-      a.last_used = rover.time;
+      a.last_used = ts;
       ++a.epochs;
       pg.keys.push_back(k);
       pg.ambs.push_back(&a);
@@ -221,13 +215,13 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
   }
   auto addCode = [&](CodeGroupRef& g) {
     g.factor = new DdCodeFactor(ddSatellites(g.sigs, g.sigma_m, false));
-    g.id = window_.problem().AddResidualBlock(g.factor, nullptr, s.p);
+    g.id = window_.problem().AddResidualBlock(atAntenna(g.factor, s, false), nullptr, antennaBlocks(s, s.p));
   };
   auto addPhase = [&](PhaseGroupRef& g) {
     g.factor = new DdPhaseFactor(ddSatellites(g.sigs, g.sigma_m, true));
-    std::vector<double*> params{s.p};
+    std::vector<double*> params = antennaBlocks(s, s.p);
     for (Ambiguity* a : g.ambs) params.push_back(a->value);
-    g.id = window_.problem().AddResidualBlock(g.factor, nullptr, params);
+    g.id = window_.problem().AddResidualBlock(atAntenna(g.factor, s, false), nullptr, params);
   };
   for (auto& g : code_groups) addCode(g);
   for (auto& g : phase_groups) addPhase(g);
@@ -239,7 +233,7 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
     double worst = opt_.outlier_sigma;
     int wg = -1, wi = -1;
     bool wphase = false;
-    const Eigen::Map<const Eigen::Vector3d> p(s.p);
+    const Eigen::Vector3d p = antenna(s);
     for (std::size_t g = 0; g < code_groups.size(); ++g) {
       if (!code_groups[g].factor) continue;
       const Eigen::VectorXd n = normalised(code_groups[g].factor->rawResiduals(p), code_groups[g].sigma_m);
@@ -284,10 +278,14 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
   bool any_code = false;
   for (const auto& g : code_groups) any_code |= g.factor != nullptr;
   out.valid = any_code || any_phase;
-  out.pos = Eigen::Map<const Eigen::Vector3d>(s.p);
+  out.pos = antenna(s);
   out.vel = Eigen::Map<const Eigen::Vector3d>(s.v);
   out.quality = any_phase ? 2 : 4;
   if (out.valid) resolve(out, phase_groups);
+  if (s.inertial) {
+    finishInertial(out, s);  // may reset the window
+    return out;
+  }
   window_.marginalizeOld();
   return out;
 }

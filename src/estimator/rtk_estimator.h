@@ -3,14 +3,21 @@
 // DD code and phase groups (one per system and band), Doppler, a constant-velocity motion model,
 // a Ceres solve with residual-based outlier rejection, and integer ambiguity resolution of the
 // window's float ambiguities with partial fixing and validation (optionally fix-and-hold).
+// With enableInertial (rtk-ins) the same window is tightly coupled with the IMU: inertial states
+// (inertial_model.h) joined by preintegration factors instead of the constant-velocity model, the
+// GNSS factors at the antenna through the lever arm, and states on the IMU alone in outages
+// (rtk_inertial.cpp).
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "estimator/gnss_window.h"
+#include "estimator/inertial_model.h"
 #include "gnss/cycle_slip.h"
 #include "gnss/ephemeris.h"
 #include "gnss/observation.h"
@@ -49,7 +56,8 @@ struct RtkOptions {
 struct RtkEpochResult {
   GpsTime time;
   bool valid = false;
-  int quality = 0;  ///< 1 fixed, 2 float, 4 code-only DGNSS (RTKLIB Q codes)
+  int quality = 0;  ///< 1 fixed, 2 float, 4 code-only DGNSS, 7 IMU only (RTKLIB Q codes)
+  /// ECEF: the antenna for rtk; the IMU (body origin) for inertial states.
   Eigen::Vector3d pos = Eigen::Vector3d::Zero();
   Eigen::Matrix3d pos_cov = Eigen::Matrix3d::Zero();
   Eigen::Vector3d vel = Eigen::Vector3d::Zero();
@@ -58,6 +66,8 @@ struct RtkEpochResult {
   int num_sats = 0;
   double age_s = 0.0;
   int rejected = 0;  ///< DD observations rejected as outliers
+  bool has_attitude = false;  ///< inertial states
+  Eigen::Quaterniond q_w_b = Eigen::Quaterniond::Identity();  ///< body -> ENU at the inertial origin
   std::string note;
 };
 
@@ -70,9 +80,20 @@ class RtkEstimator {
   void setGlonassChannels(const std::map<int, int>& rover, const std::map<int, int>& base);
 
   /// One rover epoch with its paired base epoch; `apriori` is e.g. the SPP position (needed
-  /// before the window has a state).
+  /// before the window has a state). `state_time`: the true reception time of the state (rtk-ins,
+  /// where the IMU runs on GPS time: the receiver time tag minus the receiver clock offset);
+  /// default the rover epoch's time tag.
   RtkEpochResult process(const gnss::ObsEpoch& rover, const gnss::ObsEpoch& base, double age_s,
-                         const Eigen::Vector3d& apriori, const std::optional<Eigen::Vector3d>& apriori_vel);
+                         const Eigen::Vector3d& apriori, const std::optional<Eigen::Vector3d>& apriori_vel,
+                         std::optional<GpsTime> state_time = std::nullopt);
+
+  /// rtk-ins: couple the window with the IMU; `samples` must outlive the estimator.
+  void enableInertial(const InertialOptions& opt, const imu::ImuSamples& samples);
+  /// rtk-ins: a state at t on the IMU alone (GNSS outage); invalid without an inertial state.
+  RtkEpochResult processImuOnly(GpsTime t);
+  /// The inertial model (nullptr for rtk) and the latest state (nullptr if none).
+  const InertialModel* inertial() const { return ins_.get(); }
+  const EpochState* latestState() const { return window_.epochs().empty() ? nullptr : window_.epochs().back().get(); }
 
  private:
   struct ArcState {
@@ -85,12 +106,25 @@ class RtkEstimator {
   double solve(int max_iterations);
   void addDoppler(const gnss::SdEpoch& sd, EpochState& s);
   void resolve(RtkEpochResult& out, const std::vector<PhaseGroupRef>& groups);
+  void resetWindow();
+  // rtk_inertial.cpp: the state of a new epoch and its motion factors (inertial when possible).
+  EpochState& addState(GpsTime t, EpochState* prev, double dt, const Eigen::Vector3d& p0,
+                       const std::optional<EpochState>& predicted, const std::optional<Eigen::Vector3d>& apriori_vel);
+  EpochState* startInertial(GpsTime t, EpochState* prev, double dt, const Eigen::Vector3d& p0,
+                            const std::optional<Eigen::Vector3d>& apriori_vel);
+  std::optional<EpochState> predictState(const EpochState& prev, GpsTime t) const;
+  Eigen::Vector3d antenna(const EpochState& s) const;
+  /// The blocks and the factor of a GNSS factor on the antenna position (or velocity) of s.
+  std::vector<double*> antennaBlocks(EpochState& s, double* x) const;
+  ceres::CostFunction* atAntenna(ceres::CostFunction* f, const EpochState& s, bool velocity) const;
+  void finishInertial(RtkEpochResult& out, EpochState& s);
 
   RtkOptions opt_;
   const gnss::NavData& nav_;
   Eigen::Vector3d base_pos_;
   Eigen::Matrix3d R_enu_ecef_;
   GnssWindow window_;
+  std::unique_ptr<InertialModel> ins_;
   gnss::CmpTracker cmp_;
   std::map<std::pair<gnss::SatId, char>, ArcState> arcs_;
   gnss::CycleSlipDetector rover_slips_, base_slips_;

@@ -156,13 +156,14 @@ class WindowFixer {
 }  // namespace
 
 void RtkEstimator::resolve(RtkEpochResult& out, const std::vector<PhaseGroupRef>& groups) {
-  // Covariance of the window: H^-1 over every variable block (tangent = ambient here).
+  // Covariance of the window: H^-1 over every variable block, in tangent coordinates (an
+  // attitude block of an inertial state has 3 tangent coordinates for its 4 ambient ones).
   const std::vector<double*> blocks = window_.variableBlocks();
   std::map<const double*, int> offset;
   int n = 0;
   for (double* b : blocks) {
     offset[b] = n;
-    n += window_.problem().ParameterBlockSize(b);
+    n += window_.problem().ParameterBlockTangentSize(b);
   }
   const Eigen::MatrixXd H = informationMatrix(window_.problem(), blocks);
   Eigen::LDLT<Eigen::MatrixXd> ldlt(H);

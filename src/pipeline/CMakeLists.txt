@@ -1,1 +1,1 @@
-canyon_module(pipeline DEPS canyon::config canyon::estimator canyon::gnss canyon::solution)
+canyon_module(pipeline DEPS canyon::config canyon::estimator canyon::imu canyon::gnss canyon::solution)

@@ -26,13 +26,18 @@ Eigen::Vector3d basePosition(const SolveConfig& cfg, const GnssInputs& in) {
   return p;
 }
 
-RunStats runRtk(const SolveConfig& cfg, const GnssInputs& in, SolutionWriter& out) {
-  const Eigen::Vector3d base_pos = basePosition(cfg, in);
+estimator::RtkOptions rtkOptionsFor(const SolveConfig& cfg) {
   estimator::RtkOptions ro = cfg.rtk;
   ro.sd.elevation_mask_deg = cfg.elevation_mask_deg;
   ro.sd.systems_mask = cfg.systemsMask();
   ro.stochastic.model = gnss::parseStochasticModel(cfg.stochastic);
   ro.stochastic.cmp_formula = cfg.cmp_formula == "paper" ? gnss::CmpFormula::Paper : gnss::CmpFormula::Rms;
+  return ro;
+}
+
+RunStats runRtk(const SolveConfig& cfg, const GnssInputs& in, SolutionWriter& out) {
+  const Eigen::Vector3d base_pos = basePosition(cfg, in);
+  const estimator::RtkOptions ro = rtkOptionsFor(cfg);
   estimator::RtkEstimator rtk(ro, in.nav, base_pos);
   rtk.setGlonassChannels(in.rover.header.glonass_slots, in.base->header.glonass_slots);
   gnss::BaseAligner aligner(in.base->epochs, cfg.pair_tolerance_s, ro.max_age_s);

@@ -13,6 +13,9 @@ namespace canyon::pipeline {
 /// Throws InputError/UsageError when neither is usable.
 Eigen::Vector3d basePosition(const SolveConfig& cfg, const GnssInputs& in);
 
+/// The RTK estimator options of the configuration (masks, systems, stochastic model applied).
+estimator::RtkOptions rtkOptionsFor(const SolveConfig& cfg);
+
 RunStats runRtk(const SolveConfig& cfg, const GnssInputs& in, SolutionWriter& out);
 
 }  // namespace canyon::pipeline

@@ -15,6 +15,8 @@ void SolveConfig::bind(config::Registry& r) {
   r.add("input.nav", input.nav, "RINEX navigation files, comma separated");
   r.add("input.base_pos", input.base_pos, "base ECEF X,Y,Z in m; empty: base header position");
   r.add("input.imu", input.imu, "IMU CSV file (EuRoC column order)");
+  r.add("input.imu_format", input.imu_format, "IMU CSV layout preset", {"euroc", "vn310", "vn310-compensated"});
+  r.add("input.calib", input.calib, "calib.yaml: GNSS lever arm and IMU noise (rtk-ins)");
   r.add("input.camera", input.camera, "stereo image folder with calib.yaml");
   r.add("input.dataset", input.dataset, "dataset folder (sets all inputs)");
   r.add("gnss.systems", systems, "constellations to use, letters G,R,E,C,J; empty: all present");
@@ -84,6 +86,15 @@ void SolveConfig::bind(config::Registry& r) {
   r.add("rtk.sigma0_code_m", rtk.stochastic.sigma0_code_m, "m", "zenith code sigma of the stochastic model");
   r.add("rtk.sigma0_phase_m", rtk.stochastic.sigma0_phase_m, "m", "zenith phase sigma of the stochastic model");
   r.add("rtk.cmp_window", rtk.stochastic.cmp_window, "epochs", "CMP running window");
+  r.add("ins.lever_arm_b", lever_arm_b, "GNSS antenna in the body frame, x,y,z in m; empty: calib.yaml");
+  r.add("ins.init_speed_mps", ins.init_speed_mps, "m/s", "in-motion alignment: heading from GNSS velocity above this");
+  r.add("ins.init_tilt_sigma_deg", ins.init_tilt_sigma_deg, "deg", "prior sigma of the initial roll and pitch");
+  r.add("ins.init_yaw_sigma_deg", ins.init_yaw_sigma_deg, "deg", "prior sigma of the initial yaw");
+  r.add("ins.init_gyro_bias_sigma", ins.init_gyro_bias_sigma, "rad/s", "prior sigma of the gyro bias without static alignment");
+  r.add("ins.init_static_gyro_bias_sigma", ins.init_static_gyro_bias_sigma, "rad/s", "prior sigma of the gyro bias after static alignment");
+  r.add("ins.init_accel_bias_sigma", ins.init_accel_bias_sigma, "m/s^2", "prior sigma of the accelerometer bias");
+  r.add("ins.max_accel_bias", ins.max_accel_bias, "m/s^2", "larger accelerometer bias estimates reset the window");
+  r.add("ins.max_gyro_bias", ins.max_gyro_bias, "rad/s", "larger gyro bias estimates reset the window");
   r.add("rtk.cmp_weights_phase", rtk.stochastic.cmp_weights_phase, "CMP term also weights the phase");
 }
 

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "config/registry.h"
+#include "estimator/inertial_model.h"
 #include "estimator/rtk_estimator.h"
 #include "gnss/spp.h"
 #include "gnss/spp_filter.h"
@@ -17,6 +18,8 @@ struct InputOptions {
   std::vector<std::string> nav;   ///< RINEX navigation files
   std::string base_pos;           ///< "X,Y,Z" ECEF m; empty: base header APPROX POSITION
   std::string imu;                ///< IMU CSV (EuRoC columns)
+  std::string imu_format = "euroc";  ///< IMU CSV preset (imu/imu_csv_format.h)
+  std::string calib;              ///< calib.yaml (lever arm, IMU noise); --dataset sets it
   std::string camera;             ///< stereo image folder
   std::string dataset;            ///< dataset folder; sets the others
 };
@@ -38,6 +41,8 @@ struct SolveConfig {
   bool spp_doppler_filter = true;  ///< spp mode: Doppler-aided position filter (spp_filter.h)
   gnss::SppFilterOptions spp_filter;
   estimator::RtkOptions rtk;
+  estimator::InertialOptions ins;  ///< rtk-ins; lever arm and IMU noise come from calib.yaml
+  std::string lever_arm_b;         ///< "x,y,z" m in the body frame; empty: calib.yaml
 
   /// Binds every field to its key in `r`. The config must outlive the registry.
   void bind(config::Registry& r);

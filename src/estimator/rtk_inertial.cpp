@@ -1,0 +1,146 @@
+// The inertial side of RtkEstimator (rtk-ins): new states and their motion factors, the antenna
+// mapping of the GNSS factors, IMU-only epochs and the divergence reset. Frames and equations:
+// inertial_model.h (states, alignment), ecef_imu_factor.h (IMU factor), body_offset_factor.h
+// (lever arm). Without enableInertial every function here reduces to the RTK window.
+//
+// Motion factors between consecutive states i -> j:
+//   both inertial:        EcefImuFactor (IMU preintegration, its bias rows are the random walk)
+//                         and ClockDriftFactor; no constant-velocity factor;
+//   j the first inertial: none but ClockDriftFactor; j gets the alignment prior on q, b and is
+//                         tied to the earlier (antenna) states through the shared ambiguities;
+//   neither inertial:     ConstantVelocityFactor and ClockDriftFactor (rtk).
+#include <algorithm>
+
+#include "estimator/body_offset_factor.h"
+#include "estimator/motion_factors.h"
+#include "estimator/rtk_estimator.h"
+
+namespace canyon::estimator {
+
+void RtkEstimator::enableInertial(const InertialOptions& opt, const imu::ImuSamples& samples) {
+  ins_ = std::make_unique<InertialModel>(opt, samples);
+}
+
+void RtkEstimator::resetWindow() {
+  window_.reset();
+  arcs_.clear();
+  last_gf_.clear();
+}
+
+std::optional<EpochState> RtkEstimator::predictState(const EpochState& prev, GpsTime t) const {
+  if (!ins_ || !prev.inertial) return std::nullopt;
+  EpochState x;
+  x.time = t;
+  x.inertial = true;
+  if (!ins_->predict(prev, t, x)) return std::nullopt;
+  return x;
+}
+
+Eigen::Vector3d RtkEstimator::antenna(const EpochState& s) const {
+  return s.inertial ? ins_->antennaPosition(s) : Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(s.p));
+}
+
+std::vector<double*> RtkEstimator::antennaBlocks(EpochState& s, double* x) const {
+  if (!s.inertial) return {x};
+  return {x, s.q};
+}
+
+ceres::CostFunction* RtkEstimator::atAntenna(ceres::CostFunction* f, const EpochState& s, bool velocity) const {
+  if (!s.inertial) return f;
+  const Eigen::Vector3d& l = ins_->options().lever_arm_b;
+  return new BodyOffsetFactor(f, velocity ? Eigen::Vector3d(ins_->gyroRate(s).cross(l)) : l, ins_->R_e_w());
+}
+
+EpochState* RtkEstimator::startInertial(GpsTime t, EpochState* prev, double dt, const Eigen::Vector3d& p0,
+                                        const std::optional<Eigen::Vector3d>& apriori_vel) {
+  if (!ins_->hasFrame()) ins_->setOrigin(p0);
+  ins_->observeStatic(t, p0);
+  const EpochState* oldest = window_.epochs().empty() ? nullptr : window_.epochs().front().get();
+  Eigen::Vector3d v_now = apriori_vel ? *apriori_vel : Eigen::Vector3d::Zero();
+  if (!apriori_vel && prev) v_now = Eigen::Map<const Eigen::Vector3d>(prev->v);
+  std::optional<Eigen::Vector3d> v_old;
+  double span = 0.0;
+  if (oldest && !oldest->inertial && t - oldest->time > 0.0) {
+    v_old = Eigen::Map<const Eigen::Vector3d>(oldest->v);
+    span = t - oldest->time;
+  }
+  const auto init = ins_->initInMotion(t, v_now, v_old, span);
+  if (!init) return nullptr;
+  EpochState& s = window_.addEpoch(t, true);
+  Eigen::Map<Eigen::Quaterniond>(s.q) = init->q_w_b;
+  Eigen::Map<Eigen::Vector3d>(s.b) = init->bias.gyro;
+  Eigen::Map<Eigen::Vector3d>(s.b + 3) = init->bias.accel;
+  Eigen::Map<Eigen::Vector3d>(s.v) = v_now;
+  Eigen::Map<Eigen::Vector3d>(s.p) = p0 - ins_->leverArmEcef(s);
+  window_.problem().AddResidualBlock(ins_->initPrior(s, *init, window_.quaternionManifold()), nullptr, s.q, s.b);
+  if (prev) {
+    s.d[0] = prev->d[0];
+    window_.problem().AddResidualBlock(new ClockDriftFactor(dt, opt_.clock_drift_sigma), nullptr, prev->d, s.d);
+  }
+  return &s;
+}
+
+EpochState& RtkEstimator::addState(GpsTime t, EpochState* prev, double dt, const Eigen::Vector3d& p0,
+                                   const std::optional<EpochState>& predicted,
+                                   const std::optional<Eigen::Vector3d>& apriori_vel) {
+  if (ins_ && prev && predicted) {
+    EpochState& s = window_.addEpoch(t, true);
+    std::copy(predicted->p, predicted->p + 3, s.p);
+    std::copy(predicted->v, predicted->v + 3, s.v);
+    std::copy(predicted->q, predicted->q + 4, s.q);
+    std::copy(prev->b, prev->b + 6, s.b);
+    s.d[0] = prev->d[0];
+    if (ceres::CostFunction* f = ins_->imuFactor(*prev, s))
+      window_.problem().AddResidualBlock(f, nullptr, {prev->q, prev->p, prev->v, prev->b, s.q, s.p, s.v, s.b});
+    window_.problem().AddResidualBlock(new ClockDriftFactor(dt, opt_.clock_drift_sigma), nullptr, prev->d, s.d);
+    return s;
+  }
+  if (ins_)
+    if (EpochState* s = startInertial(t, prev, dt, p0, apriori_vel)) return *s;
+  EpochState& s = window_.addEpoch(t);
+  Eigen::Map<Eigen::Vector3d>(s.p) = p0;
+  if (prev) {
+    std::copy(prev->v, prev->v + 3, s.v);
+    s.d[0] = prev->d[0];
+    window_.problem().AddResidualBlock(new ConstantVelocityFactor(dt, opt_.q_horizontal, opt_.q_vertical, R_enu_ecef_),
+                                       nullptr, prev->p, prev->v, s.p, s.v);
+    window_.problem().AddResidualBlock(new ClockDriftFactor(dt, opt_.clock_drift_sigma), nullptr, prev->d, s.d);
+  } else if (apriori_vel) {
+    Eigen::Map<Eigen::Vector3d>(s.v) = *apriori_vel;
+  }
+  return s;
+}
+
+void RtkEstimator::finishInertial(RtkEpochResult& out, EpochState& s) {
+  if (ins_->diverged(s)) {
+    out.valid = false;
+    out.note = "inertial solution diverged: window reset";
+    resetWindow();
+    return;
+  }
+  if (!out.valid) {  // no GNSS factor this epoch: the state rests on the IMU
+    out.valid = true;
+    out.quality = 7;
+    out.pos = antenna(s);
+  }
+  out.pos -= ins_->leverArmEcef(s);  // report the body origin
+  out.vel = Eigen::Map<const Eigen::Vector3d>(s.v);
+  out.has_attitude = true;
+  out.q_w_b = Eigen::Quaterniond(s.q[3], s.q[0], s.q[1], s.q[2]).normalized();
+  window_.marginalizeOld();
+}
+
+RtkEpochResult RtkEstimator::processImuOnly(GpsTime t) {
+  RtkEpochResult out;
+  out.time = t;
+  EpochState* prev = window_.latest();
+  if (!ins_ || !prev || !prev->inertial || t - prev->time <= 0.0) return out;
+  const auto predicted = predictState(*prev, t);
+  if (!predicted) return out;
+  EpochState& s = addState(t, prev, t - prev->time, antenna(*predicted), predicted, std::nullopt);
+  solve(5);
+  finishInertial(out, s);
+  return out;
+}
+
+}  // namespace canyon::estimator
