@@ -6,6 +6,7 @@
 //          NanoDet (6 outputs: class scores and distance bins per stride, paired by shape);
 //   .net   ENet Torch7 semantic segmenter (Cityscapes): a pixel mask instead of boxes.
 // Pre/post-processing of each model follows models/SOURCES.md.
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -23,6 +24,14 @@ class Detector {
   /// channels). Boxes are in pixels of this image; the mask has its size. Not thread-safe: one
   /// caller at a time (the DetectorWorker owns one per thread).
   virtual DetectionResult detect(const cv::Mat& bgr_or_gray) = 0;
+  /// detect() on the frame with this stamp, result stamped; what the DetectorWorker calls.
+  /// Detectors that need the frame's identity (the ground-truth oracle, oracle_detector.h)
+  /// override it.
+  virtual DetectionResult detectAt(int64_t stamp_ns, const cv::Mat& bgr_or_gray) {
+    DetectionResult r = detect(bgr_or_gray);
+    r.stamp_ns = stamp_ns;
+    return r;
+  }
   /// Backend and model, e.g. "darknet:yolo-fastest-1.1" or "onnx-yolox:yolox_nano_416".
   virtual std::string name() const = 0;
 };

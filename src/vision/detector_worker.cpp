@@ -61,7 +61,7 @@ void DetectorWorker::process(Frame frame) {
   std::optional<DetectionResult> result;
   std::string error;
   try {
-    result = detector_->detect(frame.image);
+    result = detector_->detectAt(frame.stamp_ns, frame.image);
     result->stamp_ns = frame.stamp_ns;
   } catch (const std::exception& e) {
     error = e.what();

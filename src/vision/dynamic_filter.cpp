@@ -122,6 +122,7 @@ FilterResult DynamicFilter::apply(const std::vector<FilterFeature>& in) const {
       r.model = MotionModel::kHomography;
       r.H = H;
       testFlow(in, r);
+      testPnpInHomography(in, stat, r);
       return r;
     }
   }
@@ -139,6 +140,58 @@ void DynamicFilter::testFlow(const std::vector<FilterFeature>& in, FilterResult&
     d.motion_failed = d.motion_px > d.motion_limit_px;
     classify(d);
   }
+}
+
+void DynamicFilter::testPnpInHomography(const std::vector<FilterFeature>& in, const std::vector<std::size_t>& stat,
+                                        FilterResult& r) const {
+  // H fits most static features when they are far (facades), yet a slow translation still
+  // gives near objects (a parked car at the kerb) parallax that H reads as motion. The metric
+  // motion from PnP on the static stereo points holds for any translation, zero included.
+  const double f = 0.5 * (fx_ + fy_);
+  std::vector<cv::Point3d> obj;
+  std::vector<cv::Point2d> img;
+  for (std::size_t i : stat) {
+    if (!in[i].p_prev_c) continue;
+    obj.emplace_back(in[i].p_prev_c->x(), in[i].p_prev_c->y(), in[i].p_prev_c->z());
+    img.push_back(cvPt(in[i].xn_cur));
+  }
+  if (static_cast<int>(obj.size()) < options_.min_pnp) return;
+  const cv::Mat I3 = cv::Mat::eye(3, 3, CV_64F);
+  cv::Mat rvec, tvec, Rcv;
+  std::vector<int> inl;
+  if (!cv::solvePnPRansac(obj, img, I3, cv::noArray(), rvec, tvec, false, 200,
+                          static_cast<float>(options_.ransac_threshold_px / f), options_.ransac_confidence, inl,
+                          cv::SOLVEPNP_ITERATIVE) ||
+      2 * inl.size() < obj.size() || static_cast<int>(inl.size()) < options_.min_pnp)
+    return;
+  cv::Rodrigues(rvec, Rcv);
+  Eigen::Matrix3d R;
+  Eigen::Vector3d t;
+  cv::cv2eigen(Rcv, R);
+  cv::cv2eigen(tvec, t);
+  r.pnp_ok = true;
+  r.pnp_inliers = static_cast<int>(inl.size());
+  r.T_c1_c0.linear() = R;
+  r.T_c1_c0.translation() = t;
+  for (std::size_t i = 0; i < in.size(); ++i)
+    if (in[i].has_prev && reprojectionTest(in[i], R, t, r.decisions[i])) classify(r.decisions[i]);
+}
+
+bool DynamicFilter::reprojectionTest(const FilterFeature& q, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                                     FeatureDecision& d) const {
+  if (!q.p_prev_c || q.p_prev_c->z() <= 0.0) return false;
+  const Eigen::Vector3d p1 = R * *q.p_prev_c + t;
+  // The same ray one sigma deeper: how far depth noise alone moves the prediction.
+  const double z0 = q.p_prev_c->z();
+  const Eigen::Vector3d p1s = R * (*q.p_prev_c * ((z0 + q.depth_sigma_m) / z0)) + t;
+  if (p1.z() <= 0.0 || p1s.z() <= 0.0) return false;
+  const Eigen::Vector2d u = toPx(p1.head<2>() / p1.z()), us = toPx(p1s.head<2>() / p1s.z());
+  const double scale = d.region ? 1.0 : options_.outlier_threshold_scale;
+  d.motion_test = MotionTest::kReprojection;
+  d.motion_px = (u - toPx(q.xn_cur)).norm();
+  d.motion_limit_px = options_.reprojection_threshold_px * scale + 2.0 * (us - u).norm();
+  d.motion_failed = d.motion_px > d.motion_limit_px;
+  return true;
 }
 
 void DynamicFilter::testEpipolar(const std::vector<FilterFeature>& in, const std::vector<std::size_t>& stat,
@@ -218,19 +271,7 @@ void DynamicFilter::testEpipolar(const std::vector<FilterFeature>& in, const std
     d.epipolar_px = std::abs(x1.homogeneous().dot(l)) / std::max(1e-12, l.head<2>().norm());
     d.epipolar_failed = d.epipolar_px > options_.epipolar_threshold_px * scale;
 
-    if (r.pnp_ok && q.p_prev_c && q.p_prev_c->z() > 0.0) {
-      const Eigen::Vector3d p1 = R * *q.p_prev_c + t;
-      // The same ray one sigma deeper: how far depth noise alone moves the prediction.
-      const double z0 = q.p_prev_c->z();
-      const Eigen::Vector3d p1s = R * (*q.p_prev_c * ((z0 + q.depth_sigma_m) / z0)) + t;
-      if (p1.z() > 0.0 && p1s.z() > 0.0) {
-        const Eigen::Vector2d u = toPx(p1.head<2>() / p1.z()), us = toPx(p1s.head<2>() / p1s.z());
-        d.motion_test = MotionTest::kReprojection;
-        d.motion_px = (u - x1).norm();
-        d.motion_limit_px = options_.reprojection_threshold_px * scale + 2.0 * (us - u).norm();
-        d.motion_failed = d.motion_px > d.motion_limit_px;
-      }
-    }
+    if (r.pnp_ok) reprojectionTest(q, R, t, d);
     if (d.motion_test == MotionTest::kNone && have_motion) {
       const Eigen::Vector3d b1 = q.xn_cur.homogeneous(), d0 = R * q.xn_prev.homogeneous();
       const double parallax = std::acos(std::clamp(b1.normalized().dot(d0.normalized()), -1.0, 1.0));

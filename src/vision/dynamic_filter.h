@@ -16,7 +16,11 @@
 //       flow-magnitude test r = |x1 - x0|, and there is no epipolar test.
 //    b. kHomography: a RANSAC homography H fits S to within degenerate_parallax_px at the
 //       degenerate_quantile of residuals: the camera rotated without measurable translation
-//       (x1 ~ K R K^-1 x0 for all depths) and F is again undetermined. r = |x1 - H x0|.
+//       (x1 ~ K R K^-1 x0 for all depths) and F is again undetermined. r = |x1 - H x0|; but
+//       where PnP on the static stereo points gives the metric motion, features with a stereo
+//       point take the reprojection test of 2c instead: H fits when most static features are
+//       far, while a slow translation still gives NEAR static objects parallax that H reads as
+//       motion (parked cars at the kerb lost 184 of 225 features to it, docs/vision.md).
 //    c. kEpipolar: otherwise the epipolar geometry is estimated by RANSAC on S and both tests
 //       run. The camera is calibrated, so F is taken in its calibrated form F = K^-T E K^-1,
 //       E from 5-point RANSAC with local optimisation (5 DOF instead of F's 7: a free F bends
@@ -142,6 +146,12 @@ class DynamicFilter {
   void testFlow(const std::vector<FilterFeature>& in, FilterResult& r) const;
   void testEpipolar(const std::vector<FilterFeature>& in, const std::vector<std::size_t>& stat,
                     FilterResult& r) const;
+  void testPnpInHomography(const std::vector<FilterFeature>& in, const std::vector<std::size_t>& stat,
+                           FilterResult& r) const;
+  /// Sets d's motion test to the reprojection residual against pi(R P0 + t); false (d
+  /// untouched) without a usable stereo point.
+  bool reprojectionTest(const FilterFeature& q, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                        FeatureDecision& d) const;
 
   double fx_, fy_, cx_, cy_;
   DynamicFilterOptions options_;

@@ -1,0 +1,199 @@
+// Scores the front-end's dynamic-feature rejection on a simulated dataset (canyon simulate):
+// every tracked feature against the ground-truth labels (vision/feature_scoring.h), for the
+// dual validation and for the detector alone (every feature in a region rejected). Prints one
+// markdown row per border setting, then why movers were missed and parked features lost.
+//
+//   frontend_sim_report DIR [--detector oracle|oracle-boxes|oracle-moving|PATH]
+//       [--every-frame] [--frames N] [--margin PX] [--motion PX] [--epipolar PX] [--label TEXT]
+//
+// oracle: the labels' pixels of every dynamic-class object, moving or parked; oracle-boxes:
+// their bounding boxes (what a box detector marks); oracle-moving: moving objects only. The
+// detector runs on keyframes (the front-end's mask provider) and its mask is propagated in
+// between, as in the pipeline; --every-frame gives it every frame instead.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <time.h>
+
+#include "common/diagnostics.h"
+#include "vision/detector.h"
+#include "vision/feature_scoring.h"
+#include "vision/frontend.h"
+#include "vision/image_source.h"
+#include "vision/oracle_detector.h"
+
+using namespace canyon;
+using namespace canyon::vision;
+
+namespace {
+
+struct Args {
+  std::string dir, detector = "oracle", label;
+  bool every_frame = false;
+  long frames = 0;
+  int margin = 0;
+  double motion = -1, epipolar = -1;
+};
+
+double pct(const std::vector<float>& v, double q) {
+  std::vector<float> s;
+  for (float x : v)
+    if (std::isfinite(x)) s.push_back(x);
+  if (s.empty()) return std::nan("");
+  std::sort(s.begin(), s.end());
+  return s[std::min(s.size() - 1, static_cast<std::size_t>(q * static_cast<double>(s.size())))];
+}
+
+double processCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+void printScore(const Args& a, int border, const DynamicScore& s) {
+  std::printf("| %s | %d | %ld | %ld | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %ld |\n", a.label.c_str(), border,
+              s.moving(), s.parked(), s.precision(), s.recall(), s.parkedKept(), s.detectorPrecision(),
+              s.detectorRecall(), s.detectorParkedKept(), s.observations[static_cast<int>(FeatureTruth::kBorder)]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto val = [&]() -> std::string {
+      if (i + 1 >= argc) throw UsageError(k + " needs a value");
+      return argv[++i];
+    };
+    if (k == "--detector") a.detector = val();
+    else if (k == "--every-frame") a.every_frame = true;
+    else if (k == "--frames") a.frames = std::stol(val());
+    else if (k == "--margin") a.margin = std::stoi(val());
+    else if (k == "--motion") a.motion = std::stod(val());
+    else if (k == "--epipolar") a.epipolar = std::stod(val());
+    else if (k == "--label") a.label = val();
+    else if (!k.starts_with("--") && a.dir.empty()) a.dir = k;
+    else {
+      std::fprintf(stderr, "unknown argument %s\n", k.c_str());
+      return 2;
+    }
+  }
+  if (a.dir.empty()) {
+    std::fprintf(stderr, "usage: frontend_sim_report DIR [--detector oracle|oracle-boxes|oracle-moving|PATH] ...\n");
+    return 2;
+  }
+  if (a.label.empty()) a.label = a.detector + (a.every_frame ? ", every frame" : "");
+  try {
+    FrontendOptions fo;
+    fo.mask_margin_px = a.margin;
+    if (a.motion > 0) fo.filter.motion_threshold_px = a.motion;
+    if (a.epipolar > 0) fo.filter.epipolar_threshold_px = a.epipolar;
+    Frontend fe = Frontend::fromCalibrationFile(a.dir + "/calib.yaml", fo);
+
+    std::unique_ptr<Detector> det;
+    if (a.detector.starts_with("oracle")) {
+      OracleOptions oo;
+      oo.shape = a.detector == "oracle-boxes" ? OracleShape::kBoxes : OracleShape::kPixels;
+      oo.moving_only = a.detector == "oracle-moving";
+      det = std::make_unique<OracleDetector>(a.dir, oo);
+    } else if (a.detector != "none") {
+      DetectorOptions d;
+      d.model_path = a.detector;
+      det = makeDetector(d);
+    }
+    std::vector<double> det_ms;
+    double det_cpu_ms = 0.0, det_cpu_last = 0.0;
+    long det_objects = 0;
+    auto runDetector = [&](const StereoFrame& f) -> cv::Mat {
+      const double c0 = processCpuMs();
+      DetectionResult r = det->detectAt(f.stamp_ns, f.left);
+      det_cpu_last = processCpuMs() - c0;
+      det_cpu_ms += det_cpu_last;
+      det_ms.push_back(r.total_ms);
+      for (const auto& d : r.detections) det_objects += d.dynamic_class;
+      return r.mask;
+    };
+    if (det && !a.every_frame)
+      fe.setMaskProvider([&](const StereoFrame& f) -> std::optional<cv::Mat> { return runDetector(f); });
+
+    const ObjectTable objects = readObjectList(a.dir);
+    Diagnostics diag;
+    StereoFolderSource src(a.dir, diag);
+    ScoringOptions s0, s2, s5;
+    s2.border_px = 2;
+    s5.border_px = 5;
+    DynamicScore score0, score2, score5;
+    long by_model[4][4] = {};  // [model][parked obs, parked lost, mover obs, mover missed], border 2
+    std::vector<double> fe_ms;
+    double fe_cpu_ms = 0.0;
+    long frames = 0, keyframes = 0;
+    int models[4] = {0, 0, 0, 0};
+    while (auto f = src.next()) {
+      if (a.frames > 0 && frames >= a.frames) break;
+      const cv::Mat mask = det && a.every_frame ? runDetector(*f) : cv::Mat();
+      const double c0 = processCpuMs();
+      const FrontendFrame out = fe.process(*f, mask);
+      fe_cpu_ms += processCpuMs() - c0 - (det && !a.every_frame && out.mask_source == MaskSource::kProvider ? det_cpu_last : 0.0);
+      fe_ms.push_back(out.timing.total_ms - out.timing.mask_ms);
+      keyframes += out.keyframe.keyframe;
+      ++models[static_cast<int>(out.model)];
+      const cv::Mat label = readLabelImage(a.dir, f->stamp_ns, 0);
+      scoreFrame(out, label, objects, s0, score0);
+      scoreFrame(out, label, objects, s2, score2);
+      scoreFrame(out, label, objects, s5, score5);
+      for (const FrameFeature& ft : out.features) {
+        if (ft.cls() == FeatureClass::kNew) continue;
+        const FeatureTruth t = featureTruth(label, ft.px_left, objects, s2);
+        long* m = by_model[static_cast<int>(out.model)];
+        if (t == FeatureTruth::kParked) ++m[0], m[1] += !ft.usable();
+        if (t == FeatureTruth::kMoving) ++m[2], m[3] += ft.cls() != FeatureClass::kDynamic;
+      }
+      ++frames;
+    }
+    std::printf("| detector | border px | mover obs | parked obs | precision | recall | parked kept | "
+                "detector-only precision | detector-only recall | detector-only parked kept | border obs |\n"
+                "|---|---|---|---|---|---|---|---|---|---|---|\n");
+    printScore(a, 0, score0);
+    printScore(a, 2, score2);
+    printScore(a, 5, score5);
+    const DynamicScore& s = score2;
+    std::printf("\nframes %ld, keyframes %ld, detector calls %zu (%.1f dynamic objects each, median %.1f ms); "
+                "models none/zero-flow/homography/epipolar %d/%d/%d/%d\n",
+                frames, keyframes, det_ms.size(),
+                det_ms.empty() ? 0.0 : static_cast<double>(det_objects) / static_cast<double>(det_ms.size()),
+                median(det_ms), models[0], models[1], models[2], models[3]);
+    const double n = static_cast<double>(std::max(1L, frames));
+    std::printf("front-end per frame (without the detector): wall median %.1f ms, process CPU mean %.1f ms; "
+                "detector process CPU mean %.1f ms per call\n",
+                median(fe_ms), fe_cpu_ms / n, det_ms.empty() ? 0.0 : det_cpu_ms / static_cast<double>(det_ms.size()));
+    std::printf("border 2: scene obs %ld, flagged %ld (on movers %ld, scene %ld, parked %ld; false flags held %ld), "
+                "movers removed (dynamic+outlier) %.3f\n",
+                s.observations[0], s.flagged, s.flagged_moving, s.flagged_scene, s.flagged_parked, s.flagged_held,
+                s.moving() ? static_cast<double>(s.moving_removed) / static_cast<double>(s.moving()) : 0.0);
+    std::printf("missed movers: outside every region %ld, unverified %ld, in a region and passed the tests %ld "
+                "(motion residual p50 %.2f / p90 %.2f px)\n",
+                s.miss_outside_region, s.miss_unverified, s.miss_passed, pct(s.miss_passed_motion_px, 0.5),
+                pct(s.miss_passed_motion_px, 0.9));
+    std::printf("parked features not kept: epipolar failed %ld, motion failed %ld, other %ld\n",
+                s.parked_epipolar_failed, s.parked_motion_failed, s.parked_other);
+    for (int m = 1; m < 4; ++m)
+      std::printf("model %s: parked lost %ld of %ld, movers missed %ld of %ld\n", toString(static_cast<MotionModel>(m)),
+                  by_model[m][1], by_model[m][0], by_model[m][3], by_model[m][2]);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "frontend_sim_report: %s\n", e.what());
+    return 3;
+  }
+  return 0;
+}
