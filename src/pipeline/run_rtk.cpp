@@ -30,6 +30,7 @@ estimator::RtkOptions rtkOptionsFor(const SolveConfig& cfg) {
   estimator::RtkOptions ro = cfg.rtk;
   ro.sd.elevation_mask_deg = cfg.elevation_mask_deg;
   ro.sd.systems_mask = cfg.systemsMask();
+  ro.sd.cn0_mask_dbhz = cfg.spp.cn0_mask_dbhz;  // one C/N0 mask for every mode
   ro.stochastic.model = gnss::parseStochasticModel(cfg.stochastic);
   ro.stochastic.cmp_formula = cfg.cmp_formula == "paper" ? gnss::CmpFormula::Paper : gnss::CmpFormula::Rms;
   return ro;

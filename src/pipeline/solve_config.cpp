@@ -73,6 +73,7 @@ void SolveConfig::bind(config::Registry& r) {
   r.add("rtk.max_gap_s", rtk.max_gap_s, "s", "longer gaps restart the window");
   r.add("rtk.max_age_s", rtk.max_age_s, "s", "oldest usable base epoch");
   r.add("rtk.outlier_sigma", rtk.outlier_sigma, "", "reject DD residuals beyond this many sigma");
+  r.add("rtk.max_outlier_rounds", rtk.max_outlier_rounds, "", "DD observations rejected per epoch at most (one per re-solve)");
   r.add("rtk.ratio_threshold", rtk.ratio_threshold, "", "ambiguity ratio test threshold");
   r.add("rtk.min_success_rate", rtk.min_success_rate, "", "bootstrapped success rate of a fixed subset");
   r.add("rtk.min_fixed", rtk.min_fixed, "", "fewest ambiguities in a fixed subset");
@@ -96,6 +97,7 @@ void SolveConfig::bind(config::Registry& r) {
   r.add("ins.max_accel_bias", ins.max_accel_bias, "m/s^2", "larger accelerometer bias estimates reset the window");
   r.add("ins.max_gyro_bias", ins.max_gyro_bias, "rad/s", "larger gyro bias estimates reset the window");
   r.add("rtk.cmp_weights_phase", rtk.stochastic.cmp_weights_phase, "CMP term also weights the phase");
+  r.add("rtk.cn0_ref_dbhz", rtk.stochastic.cn0_ref_dbhz, "dB-Hz", "variances x 10^((ref - C/N0)/10) below this C/N0; 0 off");
 }
 
 void SolveConfig::validate() const {

@@ -35,6 +35,7 @@ struct SatChannel {
   bool galileo_fnav = false;
   std::optional<SkyState> last_state;
   std::vector<SignalChannel> sig;
+  GaussMarkov fade, reflection;  ///< C/N0 fading (all states) and reflection-loss variation
 };
 
 std::vector<SatChannel> makeChannels(const gnss::NavData& nav, const std::vector<std::string>& systems,
@@ -157,6 +158,8 @@ ReceiverOutput simulateReceiver(const World& world, const gnss::NavData& nav, co
           sc.mp_code.start(ch.rng);
           sc.mp_phase.start(ch.rng);
         }
+        ch.fade.start(ch.rng);
+        ch.reflection.start(ch.rng);
         ch.galileo_fnav = galileoFnav(ch.nav, ch.sat, t_tx);
         ch.started = true;
       } else {
@@ -164,6 +167,8 @@ ReceiverOutput simulateReceiver(const World& world, const gnss::NavData& nav, co
           sc.mp_code.step(a_mp, ch.rng);
           sc.mp_phase.step(a_mp, ch.rng);
         }
+        ch.fade.step(a_mp, ch.rng);
+        ch.reflection.step(a_mp, ch.rng);
       }
 
       // Line of sight (rover in the city; the base stands in the open).
@@ -197,8 +202,9 @@ ReceiverOutput simulateReceiver(const World& world, const gnss::NavData& nav, co
       const double rho_dot = gnss::geometricRangeRate(st->pos, st->vel, rx_e, rx_v);
       const double iono_l1 = atmosphere.ionoL1(t_true, rx_e, rx_geo, azel);
       const double tropo = atmosphere.tropo(t_true, rx_e, rx_geo, azel);
-      double loss = 0.0;
-      if (state == SkyState::NLOS) loss = g.nlos.attenuation_db;
+      double loss = -g.thermal_noise.fading_db * ch.fade.value();
+      if (state == SkyState::NLOS)
+        loss += std::max(0.0, g.nlos.attenuation_db + g.nlos.attenuation_spread_db * ch.reflection.value());
       if (state == SkyState::Blocked) loss = g.nlos.diffraction_db;
 
       gnss::SatObs so;

@@ -167,7 +167,11 @@ struct GnssMultipathSpec {
 };
 struct GnssNlosSpec {
   bool enabled = true;
-  double attenuation_db = 10.0;       ///< dB, C/N0 loss of a reflected-only signal
+  double attenuation_db = 10.0;       ///< dB, C/N0 loss of a reflected-only signal, mean
+  /// dB, 1-sigma spread of that loss (Gauss-Markov per satellite, multipath correlation time):
+  /// facade materials and reflection angles differ, so NLOS and low LOS C/N0 overlap as on real
+  /// receivers instead of being separable by one threshold.
+  double attenuation_spread_db = 4.0;
   double max_excess_m = 150.0;        ///< m, reflections with longer extra path are dropped
   /// dB, C/N0 loss of a blocked signal with no reflection (diffraction over the roof edge); it is
   /// tracked only if the C/N0 stays above the threshold, which with the defaults never happens.
@@ -180,6 +184,7 @@ struct GnssThermalSpec {
   double doppler_sigma_mps = 0.03;    ///< m/s, range-rate noise at cn0_zenith_dbhz
   double cn0_zenith_dbhz = 48.0;      ///< dB-Hz at zenith, line of sight
   double cn0_min_dbhz = 28.0;         ///< dB-Hz, tracking threshold
+  double fading_db = 2.5;             ///< dB, 1-sigma slow C/N0 fading of every signal (Gauss-Markov)
 };
 struct GnssSlipSpec {
   bool enabled = true;
@@ -193,7 +198,12 @@ struct GnssSpec {
   /// RINEX navigation file with the orbits (relative paths from the working directory); empty:
   /// nominal GPS, GLONASS, Galileo, BeiDou and QZSS constellations (gnss_constellation.h).
   std::string nav_file;
-  std::vector<std::string> systems = {"G", "R", "E", "C", "J"};  ///< constellations
+  /// Constellations the receivers track. Default: a three-system receiver (GPS, Galileo,
+  /// BeiDou). With all five systems the urban canyon still tracks >= 7 satellites at every
+  /// epoch and its GDOP never exceeds 9; with three, satellite counts drop below 5 and GDOP
+  /// peaks above 25 as in real street canyons (the Hong Kong u-blox data track GPS+BeiDou).
+  /// The nav file holds all five either way.
+  std::vector<std::string> systems = {"G", "E", "C"};
   double elevation_mask_deg = 5.0;                             ///< deg, not tracked below
   Eigen::Vector3d antenna_lever_arm_b = {0.0, 0.0, 0.45};     ///< m, antenna in the body frame
   GnssClockSpec clock;

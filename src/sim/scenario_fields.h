@@ -162,6 +162,7 @@ void visitScenario(V& v, Scenario& s) {
     v.section("nlos", "reflected-only and blocked signals", [&] {
       v.value("enabled", g.nlos.enabled, "", "track reflected-only signals");
       v.value("attenuation_db", g.nlos.attenuation_db, "dB", "C/N0 loss by reflection");
+      v.value("attenuation_spread_db", g.nlos.attenuation_spread_db, "dB", "1-sigma spread of the reflection loss");
       v.value("max_excess_m", g.nlos.max_excess_m, "m", "longest extra path kept");
       v.value("diffraction_db", g.nlos.diffraction_db, "dB", "C/N0 loss of a blocked signal");
     });
@@ -172,6 +173,7 @@ void visitScenario(V& v, Scenario& s) {
       v.value("doppler_sigma_mps", g.thermal_noise.doppler_sigma_mps, "m/s", "range rate at cn0_zenith_dbhz");
       v.value("cn0_zenith_dbhz", g.thermal_noise.cn0_zenith_dbhz, "dB-Hz", "C/N0 at zenith");
       v.value("cn0_min_dbhz", g.thermal_noise.cn0_min_dbhz, "dB-Hz", "tracking threshold");
+      v.value("fading_db", g.thermal_noise.fading_db, "dB", "1-sigma slow C/N0 fading");
     });
     v.section("cycle_slips", "carrier-phase cycle slips", [&] {
       v.value("enabled", g.cycle_slips.enabled, "", "insert cycle slips");
