@@ -1,128 +1,187 @@
-// canyon demo: the built-in default job. Until the simulator lands (issue 4) it runs every
-// available mode on the real data sets in $CANYON_DATA against their truth and prints the table.
+// canyon demo: the built-in default job (docs/cli.md). Simulates the built-in urban-canyon
+// scenario, solves it with every mode this build has, scores each against the truth and prints
+// the comparison table; DIR gets the dataset, the solutions, report.md, report.json and plots.
+// The real-data comparison with rnx2rtkp is bench/compare_rtklib.sh.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <fmt/format.h>
-#include <iostream>
+#include <fstream>
 #include <memory>
 
 #include "apps/canyon/commands.h"
 #include "apps/canyon/exit_codes.h"
-#include "common/data_paths.h"
-#include "common/geodesy.h"
+#include "apps/canyon/plots.h"
+#include "common/json_writer.h"
+#include "common/progress.h"
+#include "config/calibration_yaml.h"
 #include "eval/matching.h"
 #include "eval/metrics.h"
 #include "pipeline/gnss_inputs.h"
 #include "pipeline/run_rtk.h"
+#include "pipeline/run_rtk_ins.h"
 #include "pipeline/run_spp.h"
+#include "sim/scenario_yaml.h"
+#include "sim/simulate.h"
 #include "solution/readers.h"
 #include "solution/writers.h"
 
 namespace canyon::app {
 namespace {
 
-struct DemoCase {
-  std::string name, mode, rover, base;
-  std::vector<std::string> nav;
-  std::string truth_file;        // or
-  std::string truth_point;       // LAT,LON,H
-  std::string base_pos;          // X,Y,Z
-  std::string preset = "vehicle";
-  std::vector<std::string> systems;
+namespace fs = std::filesystem;
+
+struct DemoArgs {
+  std::string out = "out/demo";
+  std::string scenario = "urban-canyon";
+  double duration_s = 120.0;
+  uint64_t seed = 1;
 };
 
-std::string readFirstLine(const std::filesystem::path& p) {
-  std::ifstream f(p);
-  std::string s;
-  std::getline(f, s);
-  for (char& c : s)
-    if (c == ' ' || c == '\t') c = ',';
-  return s;
+// One row of the comparison: a mode and the settings that differ from the defaults.
+struct Run {
+  std::string label, mode, stochastic;
+};
+
+// The runs of this build. The paper's schemes A-D need rtk-ins-vision (the fusion of the
+// stereo front-end), which is not in this build; they are listed as such.
+const std::vector<Run> kRuns = {
+    {"spp", "spp", "elevation"},
+    {"rtk, elevation model", "rtk", "elevation"},
+    {"rtk, CMP model", "rtk", "cmp"},
+    {"rtk-ins, elevation model", "rtk-ins", "elevation"},
+    {"rtk-ins, CMP model", "rtk-ins", "cmp"},
+};
+const char* kPending[] = {"A: rtk-ins-vision, elevation, no removal", "B: rtk-ins-vision, elevation, removal",
+                          "C: rtk-ins-vision, CMP, no removal", "D: rtk-ins-vision, CMP, removal"};
+
+struct Row {
+  Run run;
+  EvalMetrics m;
+  double seconds = 0.0;
+  std::size_t solutions = 0;
+};
+
+Row solveAndScore(const Run& r, const std::string& dataset, const std::string& out_dir,
+                  const std::vector<SolutionEpoch>& truth_body, const Eigen::Vector3d& lever_b) {
+  pipeline::SolveConfig cfg;
+  config::Registry reg;
+  cfg.bind(reg);
+  for (const auto& kv : pipeline::presetAssignments("vehicle")) reg.setAssignment(kv);
+  cfg.mode = r.mode;
+  cfg.stochastic = r.stochastic;
+  cfg.input.dataset = dataset;
+  cfg.applyDataset();
+  cfg.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  Diagnostics diag;
+  const pipeline::GnssInputs in = pipeline::loadGnssInputs(cfg, diag);
+  const std::string stem = fmt::format("{}_{}", r.mode, r.stochastic);
+  const std::string file = fmt::format("{}/{}.pos", out_dir, stem);
+  SolutionInfo info;
+  info.mode = r.mode;
+  info.inputs = {cfg.input.rover, cfg.input.base};
+  auto writer = makeSolutionWriter(file, info);
+  pipeline::RunStats st;
+  if (r.mode == "spp") st = pipeline::runSpp(cfg, in, *writer);
+  else if (r.mode == "rtk") st = pipeline::runRtk(cfg, in, *writer);
+  else st = pipeline::runRtkIns(cfg, in, pipeline::loadInsInputs(cfg, diag), *writer);
+  writer->finish();
+  writer.reset();
+  Row row{r, {}, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), st.solutions};
+  // spp and rtk solve for the antenna; the fused modes for the body origin, like the truth.
+  std::vector<SolutionEpoch> truth = truth_body;
+  if (r.mode == "spp" || r.mode == "rtk") moveTruthToLeverArm(truth, lever_b);
+  const std::vector<SolutionEpoch> sol = readTrajectory(file, diag);
+  const MatchResult match = matchToTruth(sol, truth);
+  row.m = computeMetrics(match);
+  writePlots(out_dir + "/plots_" + stem, sol, truth, match);
+  return row;
 }
 
-std::string ecefText(const std::string& llh) {
-  const Eigen::Vector3d p = parseTruthPoint(llh);
-  return fmt::format("{:.4f},{:.4f},{:.4f}", p.x(), p.y(), p.z());
+std::string cell(double v, const char* fmt_spec = "{:.3f}") {
+  return std::isfinite(v) ? fmt::format(fmt::runtime(fmt_spec), v) : std::string("-");
 }
 
-std::vector<DemoCase> cases(const std::filesystem::path& d) {
-  std::vector<DemoCase> c;
-  const auto hk = d / "gnss/urbannav_hk_tst_20190428_rover_only";
-  const auto st = d / "gnss/matrtklib_static_septentrio_2024";
-  const auto gn = d / "gnss/rtklib_geonet_0759_3040_2005";
-  c.push_back({"Hong Kong urban canyon", "spp", hk / "COM3_190428_124409.obs", "",
-               {hk / "hksc1180.19n", hk / "hksc1180.19b"}, hk / "groundTruth_TST.csv", "", "", "vehicle", {}});
-  const std::string rover_llh = readFirstLine(st / "rover_position.txt");
-  const std::string base_xyz = ecefText(readFirstLine(st / "base_position.txt"));
-  c.push_back({"Septentrio static, 1 m", "spp", st / "rover.obs", "", {st / "base.nav"}, "", rover_llh, "", "vehicle", {}});
-  c.push_back({"Septentrio static, 1 m", "rtk", st / "rover.obs", st / "base.obs", {st / "base.nav"}, "", rover_llh,
-               base_xyz, "vehicle", {}});
-  c.push_back({"GEONET 0759-3040, 3.3 km", "spp", gn / "07590920.05o", "", {gn / "07590920.05n"}, "", "", "", "vehicle", {}});
-  c.push_back({"GEONET 0759-3040, 3.3 km", "rtk", gn / "07590920.05o", gn / "30400920.05o", {gn / "30400920.05n"}, "",
-               "", "", "vehicle", {}});
-  return c;
-}
-
-int runDemo(const std::string& out_dir) {
-  const auto data = dataRoot();
-  if (!data) {
-    std::fprintf(stderr,
-                 "canyon demo: data not found: set CANYON_DATA to the shared data folder (default ../shared/data).\n"
-                 "The simulator-based demo comes with issue 4.\n");
-    return kExitFailure;
+void writeReports(const std::string& dir, const DemoArgs& a, const std::vector<Row>& rows) {
+  std::ofstream md(dir + "/report.md");
+  md << fmt::format("# canyon demo: {} scenario, {:.0f} s, seed {}\n\n", a.scenario, a.duration_s, a.seed);
+  md << "| run | epochs | availability % | fix % | wrong-fix % | hRMS m | 3D RMS m | 3D95 m | max m | time s |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|\n";
+  JsonWriter j;
+  j.beginObject().value("scenario", a.scenario).value("duration_s", a.duration_s).value("seed", a.seed);
+  j.beginArray("runs");
+  for (const Row& r : rows) {
+    const auto& m = r.m.all;
+    md << fmt::format("| {} | {} | {:.1f} | {:.1f} | {} | {} | {} | {} | {} | {:.1f} |\n", r.run.label, m.epochs,
+                      100.0 * m.availability, 100.0 * m.fix_rate, cell(100.0 * m.wrong_fix_rate, "{:.1f}"),
+                      cell(m.error.rms_h), cell(m.error.rms_3d), cell(m.error.p95_3d), cell(m.error.max_3d),
+                      r.seconds);
+    j.beginObject().value("run", r.run.label).value("mode", r.run.mode).value("stochastic", r.run.stochastic);
+    j.value("epochs", m.epochs).value("availability", m.availability).value("fix_rate", m.fix_rate);
+    j.value("wrong_fix_rate", m.wrong_fix_rate).value("rms_h_m", m.error.rms_h).value("rms_3d_m", m.error.rms_3d);
+    j.value("p95_3d_m", m.error.p95_3d).value("max_3d_m", m.error.max_3d).value("seconds", r.seconds).endObject();
   }
-  std::filesystem::create_directories(out_dir);
-  std::printf("%-28s %-5s %8s %8s %9s %9s %9s %9s %8s\n", "data set", "mode", "epochs", "fix%", "hRMS[m]", "h95[m]",
-              "3DRMS[m]", "3D95[m]", "time[s]");
-  for (const DemoCase& dc : cases(*data)) {
-    pipeline::SolveConfig cfg;
-    config::Registry reg;
-    cfg.bind(reg);
-    for (const auto& kv : pipeline::presetAssignments(dc.preset)) reg.setAssignment(kv);
-    cfg.mode = dc.mode;
-    cfg.input.rover = dc.rover;
-    cfg.input.base = dc.base;
-    cfg.input.nav = dc.nav;
-    cfg.input.base_pos = dc.base_pos;
-    const auto t0 = std::chrono::steady_clock::now();
-    Diagnostics diag;
-    const pipeline::GnssInputs in = pipeline::loadGnssInputs(cfg, diag);
-    const std::string out_file = fmt::format("{}/{}_{}.pos", out_dir, std::filesystem::path(dc.rover).stem().string(), dc.mode);
-    SolutionInfo info;
-    info.mode = dc.mode;
-    info.inputs = {dc.rover};
-    auto writer = makeSolutionWriter(out_file, info);
-    const pipeline::RunStats st = dc.mode == "spp" ? pipeline::runSpp(cfg, in, *writer) : pipeline::runRtk(cfg, in, *writer);
-    writer.reset();
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const auto sol = readTrajectory(out_file, diag);
-    MatchResult m;
-    if (!dc.truth_file.empty()) m = matchToTruth(sol, readTrajectory(dc.truth_file, diag));
-    else if (!dc.truth_point.empty()) m = matchToPoint(sol, parseTruthPoint(dc.truth_point));
-    if (m.errors.empty()) {
-      std::printf("%-28s %-5s %8zu %8.1f %9s %9s %9s %9s %8.2f\n", dc.name.c_str(), dc.mode.c_str(), st.solutions,
-                  100.0 * st.fixRate(), "-", "-", "-", "-", secs);
-      continue;
+  j.endArray().endObject();
+  for (const char* p : kPending) md << fmt::format("| {} | not in this build | | | | | | | | |\n", p);
+  std::ofstream(dir + "/report.json") << j.str();
+}
+
+int runDemo(const DemoArgs& a) {
+  fs::create_directories(a.out);
+  const std::string dataset = a.out + "/dataset";
+  sim::Scenario s = sim::resolveScenario(a.scenario);
+  s.duration_s = a.duration_s;
+  std::fprintf(stderr, "canyon demo: simulating %s, %.0f s, seed %llu into %s\n", s.name.c_str(), a.duration_s,
+               static_cast<unsigned long long>(a.seed), dataset.c_str());
+  std::unique_ptr<Progress> bar;
+  std::string stage_now;
+  sim::simulate(s, a.seed, dataset, [&](const std::string& stage, double fraction) {
+    if (stage != stage_now) {
+      bar = std::make_unique<Progress>("canyon demo: " + stage, 1000);
+      stage_now = stage;
     }
-    const EvalMetrics em = computeMetrics(m);
-    std::printf("%-28s %-5s %8zu %8.1f %9.3f %9.3f %9.3f %9.3f %8.2f\n", dc.name.c_str(), dc.mode.c_str(),
-                em.all.epochs, 100.0 * em.all.fix_rate, em.all.error.rms_h, em.all.error.p95_h, em.all.error.rms_3d,
-                em.all.error.p95_3d, secs);
+    bar->update(static_cast<std::size_t>(fraction * 1000.0));
+  });
+  bar.reset();
+  Diagnostics diag;
+  const std::vector<SolutionEpoch> truth = readTrajectory(dataset + "/truth.csv", diag);
+  const Eigen::Vector3d lever = config::readCalibration(dataset + "/calib.yaml").lever_arm_b;
+
+  std::vector<Row> rows;
+  for (const Run& r : kRuns) {
+    std::fprintf(stderr, "canyon demo: solving %s\n", r.label.c_str());
+    rows.push_back(solveAndScore(r, dataset, a.out, truth, lever));
   }
-  std::printf("(GEONET has no published truth here: no errors are shown for it. Solutions in %s.)\n", out_dir.c_str());
+  writeReports(a.out, a, rows);
+
+  std::printf("canyon demo: %s scenario, %.0f s, seed %llu (truth: %s/truth.csv)\n", s.name.c_str(), a.duration_s,
+              static_cast<unsigned long long>(a.seed), dataset.c_str());
+  std::printf("%-44s %7s %7s %6s %7s %8s %9s %9s %8s %7s\n", "run", "epochs", "avail%", "fix%", "wrong%", "hRMS[m]",
+              "3DRMS[m]", "3D95[m]", "max[m]", "time[s]");
+  for (const Row& r : rows) {
+    const auto& m = r.m.all;
+    std::printf("%-44s %7zu %7.1f %6.1f %7s %8s %9s %9s %8s %7.1f\n", r.run.label.c_str(), m.epochs,
+                100.0 * m.availability, 100.0 * m.fix_rate, cell(100.0 * m.wrong_fix_rate, "{:.1f}").c_str(),
+                cell(m.error.rms_h).c_str(), cell(m.error.rms_3d).c_str(), cell(m.error.p95_3d).c_str(),
+                cell(m.error.max_3d).c_str(), r.seconds);
+  }
+  for (const char* p : kPending) std::printf("%-44s (needs rtk-ins-vision: not in this build)\n", p);
+  std::printf("Report: %s/report.md, report.json; plots: %s/plots_*/\n", a.out.c_str(), a.out.c_str());
   return kExitOk;
 }
 
 }  // namespace
 
 Command addDemoCommand(CLI::App& root) {
-  auto out = std::make_shared<std::string>("out/demo");
-  CLI::App* c = root.add_subcommand("demo", "Run the built-in demonstration and print the comparison table");
-  c->add_option("--out", *out, "folder for solutions and reports (default out/demo)");
-  return {c, [out] { return runDemo(*out); }};
+  auto a = std::make_shared<DemoArgs>();
+  CLI::App* c = root.add_subcommand("demo", "Simulate the urban canyon, solve it with every mode, print the comparison");
+  c->add_option("--out", a->out, "folder for the dataset, solutions, report and plots (default out/demo)");
+  c->add_option("--scenario", a->scenario, "built-in scenario or YAML file (default urban-canyon)");
+  c->add_option("--duration", a->duration_s, "simulated seconds (default 120)")->check(CLI::Range(1.0, 3600.0));
+  c->add_option("--seed", a->seed, "seed of the sensor noise (default 1)");
+  return {c, [a] { return runDemo(*a); }};
 }
 
 }  // namespace canyon::app

@@ -59,15 +59,7 @@ void buildConfig(const SolveArgs& a, const CLI::App& cmd, pipeline::SolveConfig&
   if (!a.stochastic.empty()) reg.set("gnss.stochastic", a.stochastic);
   if (!a.detector.empty()) cfg.detector = a.detector;
   if (a.strict) cfg.strict = true;
-  if (!cfg.input.dataset.empty()) {
-    const std::string d = cfg.input.dataset;
-    if (cfg.input.rover.empty()) cfg.input.rover = d + "/gnss/rover.obs";
-    if (cfg.input.base.empty()) cfg.input.base = d + "/gnss/base.obs";
-    if (cfg.input.nav.empty()) cfg.input.nav = {d + "/gnss/nav.rnx"};
-    if (cfg.input.imu.empty()) cfg.input.imu = d + "/imu0/data.csv";
-    if (cfg.input.camera.empty()) cfg.input.camera = d;
-    if (cfg.input.calib.empty()) cfg.input.calib = d + "/calib.yaml";
-  }
+  cfg.applyDataset();
   cfg.validate();
 }
 

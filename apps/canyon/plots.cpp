@@ -82,7 +82,10 @@ void writePlots(const std::string& dir, const std::vector<SolutionEpoch>& soluti
   csv.close();
   const std::string script = dir + "/.plot_eval.py";
   std::ofstream(script) << kScript;
-  const std::string cmd = fmt::format("python3 '{}' '{}' 2>&1", script, dir);
+  // Debian's interpreter first: python3-matplotlib is installed for it, while a python3 earlier
+  // on PATH (pyenv, a virtualenv) may lack it.
+  const char* python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string cmd = fmt::format("{} '{}' '{}' 2>&1", python, script, dir);
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) throw std::runtime_error("cannot run python3 for the plots");
   std::string output;

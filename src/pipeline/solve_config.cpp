@@ -100,6 +100,17 @@ void SolveConfig::bind(config::Registry& r) {
   r.add("rtk.cn0_ref_dbhz", rtk.stochastic.cn0_ref_dbhz, "dB-Hz", "variances x 10^((ref - C/N0)/10) below this C/N0; 0 off");
 }
 
+void SolveConfig::applyDataset() {
+  if (input.dataset.empty()) return;
+  const std::string d = input.dataset;
+  if (input.rover.empty()) input.rover = d + "/gnss/rover.obs";
+  if (input.base.empty()) input.base = d + "/gnss/base.obs";
+  if (input.nav.empty()) input.nav = {d + "/gnss/nav.rnx"};
+  if (input.imu.empty()) input.imu = d + "/imu0/data.csv";
+  if (input.camera.empty()) input.camera = d;
+  if (input.calib.empty()) input.calib = d + "/calib.yaml";
+}
+
 void SolveConfig::validate() const {
   for (const auto& s : systems)
     if (s.size() != 1 || !gnss::systemFromChar(s[0]))

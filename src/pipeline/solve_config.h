@@ -47,6 +47,8 @@ struct SolveConfig {
   /// Binds every field to its key in `r`. The config must outlive the registry.
   void bind(config::Registry& r);
   /// Throws UsageError naming the key of the first inconsistent value.
+  /// Fills the inputs not given explicitly from input.dataset (layout in docs/cli.md).
+  void applyDataset();
   void validate() const;
   /// Bitmask of systems (bit systemIndex) from `systems`; all bits when empty.
   unsigned systemsMask() const;

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <optional>
@@ -182,4 +183,29 @@ TEST(Cli, SimulateErrors) {
   const CliRun r = run("simulate --scenario " + bad.string() + " --out " + (dir / "x").string());
   EXPECT_EQ(r.rc, 3);
   EXPECT_NE(r.out.find("gnss.nlos.enabld"), std::string::npos) << r.out;
+}
+
+TEST(Cli, DemoSimulatesSolvesAndReportsEveryMode) {
+  const fs::path dir = tmpDir() / "demo";
+  fs::remove_all(dir);
+  // Open sky, so that every mode has something to score in a few seconds.
+  const CliRun r = run("demo --scenario open-sky --duration 15 --out " + dir.string());
+  ASSERT_EQ(r.rc, 0) << r.out;
+  for (const char* row : {"spp", "rtk, elevation model", "rtk, CMP model", "rtk-ins, elevation model", "D: rtk-ins-vision"})
+    EXPECT_NE(r.out.find(row), std::string::npos) << row << "\n" << r.out;
+  for (const char* f : {"report.md", "report.json", "dataset/truth.csv", "rtk_elevation.pos", "plots_rtk_elevation/error_cdf.png"})
+    EXPECT_TRUE(fs::is_regular_file(dir / f)) << f;
+  // rtk in open sky fixes and is centimetre-level against the antenna truth.
+  std::ifstream j(dir / "report.json");
+  const std::string json((std::istreambuf_iterator<char>(j)), std::istreambuf_iterator<char>());
+  EXPECT_NE(json.find("\"mode\": \"rtk-ins\""), std::string::npos) << json;
+  const CliRun e = run("eval --truth " + (dir / "dataset/truth.csv").string() + " --solution " +
+                       (dir / "rtk_elevation.pos").string() + " --lever-arm 0,0,0.45 --json " + (dir / "e.json").string());
+  ASSERT_EQ(e.rc, 0) << e.out;
+  std::ifstream ej(dir / "e.json");
+  const std::string ejs((std::istreambuf_iterator<char>(ej)), std::istreambuf_iterator<char>());
+  const auto at = ejs.find("\"rms_3d_m\"");
+  ASSERT_NE(at, std::string::npos) << ejs;
+  EXPECT_LT(std::stod(ejs.substr(ejs.find(':', at) + 1)), 0.05) << ejs;
+  fs::remove_all(dir);
 }
