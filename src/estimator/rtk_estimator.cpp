@@ -185,7 +185,12 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
 
   // Groups by system and band; the reference is the highest satellite.
   std::map<std::pair<int, char>, std::vector<const SignalSd*>> by_group;
-  for (const SignalSd& x : sd.signals) by_group[{gnss::systemIndex(x.sat.sys), x.band}].push_back(&x);
+  auto screen = [&](SatId sat) {
+    const auto it = screen_.find(sat);
+    return it == screen_.end() ? 1.0 : std::max(1.0, it->second);
+  };
+  for (const SignalSd& x : sd.signals)
+    if (std::isfinite(screen(x.sat))) by_group[{gnss::systemIndex(x.sat.sys), x.band}].push_back(&x);
   std::vector<CodeGroupRef> code_groups;
   std::vector<PhaseGroupRef> phase_groups;
   std::set<SatId> sats;
@@ -199,7 +204,7 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
       sats.insert(x->sat);
       // Rover and base errors are independent and alike: SD variance = 2 sigma^2.
       cg.sigs.push_back(x);
-      cg.sigma_m.push_back(std::sqrt(2.0 * cmp_.codeVariance(x->sat, x->band, x->el, x->cn0_dbhz)));
+      cg.sigma_m.push_back(std::sqrt(2.0 * screen(x->sat) * cmp_.codeVariance(x->sat, x->band, x->el, x->cn0_dbhz)));
       pg.sigs.push_back(x);
       pg.sigma_m.push_back(std::sqrt(2.0 * cmp_.phaseVariance(x->sat, x->band, x->el, x->cn0_dbhz)));
       const AmbiguityKey k{x->sat, x->band, arcs_[{x->sat, x->band}].arc};

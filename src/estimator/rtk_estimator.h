@@ -79,6 +79,14 @@ class RtkEstimator {
   /// geometry-free and Melbourne-Wubbena tests on GLONASS; call before the first epoch.
   void setGlonassChannels(const std::map<int, int>& rover, const std::map<int, int>& base);
 
+  /// Per-satellite screen of the next epoch from the robust SPP of the same rover epoch:
+  /// variance factor >= 1 on the satellite's code (the inverse of its IGG-III weight), or
+  /// +inf for a satellite SPP excluded (RAIM or robust rejection), whose code and phase are then
+  /// left out. Satellites not listed get 1. In street canyons most large code errors are NLOS
+  /// delays that the single-epoch robust SPP isolates better than the window's residual test,
+  /// which removes one observation per re-solve.
+  void setSatelliteScreen(std::map<gnss::SatId, double> code_variance_factor) { screen_ = std::move(code_variance_factor); }
+
   /// One rover epoch with its paired base epoch; `apriori` is e.g. the SPP position (needed
   /// before the window has a state). `state_time`: the true reception time of the state (rtk-ins,
   /// where the IMU runs on GPS time: the receiver time tag minus the receiver clock offset);
@@ -129,7 +137,8 @@ class RtkEstimator {
   std::map<std::pair<gnss::SatId, char>, ArcState> arcs_;
   gnss::CycleSlipDetector rover_slips_, base_slips_;
   GpsTime last_base_time_{std::numeric_limits<int64_t>::min()};
-  std::map<gnss::SatId, double> last_gf_;  // rover geometry-free phase, m (CMP ionosphere)
+  std::map<gnss::SatId, double> last_gf_;
+  std::map<gnss::SatId, double> screen_;  // setSatelliteScreen  // rover geometry-free phase, m (CMP ionosphere)
 };
 
 }  // namespace canyon::estimator

@@ -1,5 +1,8 @@
 #include "pipeline/run_rtk.h"
 
+#include <algorithm>
+#include <limits>
+
 #include <fmt/format.h>
 #include <sstream>
 
@@ -36,6 +39,17 @@ estimator::RtkOptions rtkOptionsFor(const SolveConfig& cfg) {
   return ro;
 }
 
+std::map<gnss::SatId, double> sppScreen(const SolveConfig& cfg, const gnss::SppSolution& spp) {
+  std::map<gnss::SatId, double> out;
+  if (!cfg.rtk_spp_screen || !spp.valid) return out;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (const auto& s : spp.sats) {
+    if (s.excluded_by_raim) out[s.sat] = kInf;
+    else if (s.used) out[s.sat] = 1.0 / std::max(s.weight, 1e-3);
+  }
+  return out;
+}
+
 RunStats runRtk(const SolveConfig& cfg, const GnssInputs& in, SolutionWriter& out) {
   const Eigen::Vector3d base_pos = basePosition(cfg, in);
   const estimator::RtkOptions ro = rtkOptionsFor(cfg);
@@ -56,6 +70,7 @@ RunStats runRtk(const SolveConfig& cfg, const GnssInputs& in, SolutionWriter& ou
     const gnss::ObsEpoch* base = aligner.pair(epoch.time, age);
     SolutionEpoch e;
     if (base && spp.valid) {
+      rtk.setSatelliteScreen(sppScreen(cfg, spp));
       const auto r = rtk.process(epoch, *base, age, spp.pos,
                                  spp.has_velocity ? std::optional<Eigen::Vector3d>(spp.vel) : std::nullopt);
       st.rejected_obs += static_cast<std::size_t>(r.rejected);

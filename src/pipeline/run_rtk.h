@@ -1,4 +1,5 @@
 #pragma once
+#include <map>
 // Causal RTK over the rover epochs: each epoch is paired with the base, solved in the sliding
 // window, and written; epochs without a usable base pair fall back to the SPP solution (Q = 5),
 // so that every epoch with a position is written and flagged.
@@ -15,6 +16,11 @@ Eigen::Vector3d basePosition(const SolveConfig& cfg, const GnssInputs& in);
 
 /// The RTK estimator options of the configuration (masks, systems, stochastic model applied).
 estimator::RtkOptions rtkOptionsFor(const SolveConfig& cfg);
+
+/// The RTK satellite screen from the robust SPP of the same epoch (RtkEstimator::
+/// setSatelliteScreen): +inf for excluded satellites, 1 / weight for down-weighted ones.
+/// Empty when cfg.rtk_spp_screen is off or the SPP failed.
+std::map<gnss::SatId, double> sppScreen(const SolveConfig& cfg, const gnss::SppSolution& spp);
 
 RunStats runRtk(const SolveConfig& cfg, const GnssInputs& in, SolutionWriter& out);
 

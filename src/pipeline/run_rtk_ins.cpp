@@ -157,6 +157,7 @@ RunStats runRtkIns(const SolveConfig& cfg, const GnssInputs& in, const InsInputs
     const gnss::ObsEpoch* base = aligner.pair(epoch.time, age);
     estimator::RtkEpochResult r;
     if (base && spp.valid) {
+      rtk.setSatelliteScreen(sppScreen(cfg, spp));
       r = rtk.process(epoch, *base, age, spp.pos, spp.has_velocity ? std::optional<Eigen::Vector3d>(spp.vel) : std::nullopt, t);
       st.rejected_obs += static_cast<std::size_t>(r.rejected);
     } else {

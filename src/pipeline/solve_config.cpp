@@ -65,6 +65,7 @@ void SolveConfig::bind(config::Registry& r) {
   r.add("spp.filter_outlier_pfa", spp_filter.outlier_pfa, "", "false-alarm probability of the innovation gate");
   r.add("spp.filter_max_coast_s", spp_filter.max_coast_s, "s", "longest run of gated fixes before a restart");
   r.add("spp.filter_reset_sigma_m", spp_filter.reset_sigma_m, "m", "restart when the filter sigma exceeds this");
+  r.add("rtk.spp_screen", rtk_spp_screen, "use the robust SPP's exclusions and weights to screen DD satellites");
   r.add("rtk.window_epochs", rtk.window_epochs, "", "epochs in the sliding window");
   r.add("rtk.q_horizontal", rtk.q_horizontal, "m^2/s^3", "white-acceleration density, horizontal");
   r.add("rtk.q_vertical", rtk.q_vertical, "m^2/s^3", "white-acceleration density, vertical");

@@ -41,6 +41,7 @@ struct SolveConfig {
   bool spp_doppler_filter = true;  ///< spp mode: Doppler-aided position filter (spp_filter.h)
   gnss::SppFilterOptions spp_filter;
   estimator::RtkOptions rtk;
+  bool rtk_spp_screen = true;  ///< rtk modes: leave out / down-weight what the robust SPP rejected
   estimator::InertialOptions ins;  ///< rtk-ins; lever arm and IMU noise come from calib.yaml
   std::string lever_arm_b;         ///< "x,y,z" m in the body frame; empty: calib.yaml
 
