@@ -23,6 +23,8 @@ Scenario openSky() {
   s.traffic.pedestrians_per_km = 6.0;
   s.traffic.parked_per_km = 15.0;
   s.trajectory.cruise_speed_mps = 12.0;
+  // A geodetic-class five-system receiver: the reference case for RTK consistency checks.
+  s.gnss.systems = {"G", "R", "E", "C", "J"};
   return s;
 }
 
