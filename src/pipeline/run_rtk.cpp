@@ -13,7 +13,7 @@
 
 namespace canyon::pipeline {
 
-Eigen::Vector3d basePosition(const SolveConfig& cfg, const GnssInputs& in) {
+Eigen::Vector3d baseMarker(const SolveConfig& cfg, const GnssInputs& in) {
   if (!cfg.input.base_pos.empty()) {
     std::stringstream ss(cfg.input.base_pos);
     Eigen::Vector3d p;
@@ -27,6 +27,11 @@ Eigen::Vector3d basePosition(const SolveConfig& cfg, const GnssInputs& in) {
   if (p.norm() < 6.0e6 || p.norm() > 6.5e6)
     throw InputError(cfg.input.base, 0, "no usable APPROX POSITION XYZ in the base header: give --base-pos X,Y,Z");
   return p;
+}
+
+Eigen::Vector3d basePosition(const SolveConfig& cfg, const GnssInputs& in) {
+  const Eigen::Vector3d marker = baseMarker(cfg, in);
+  return marker + antennaDeltaEcef(in.base->header, marker);
 }
 
 estimator::RtkOptions rtkOptionsFor(const SolveConfig& cfg) {
@@ -77,7 +82,7 @@ RunStats runRtk(const SolveConfig& cfg, const GnssInputs& in, SolutionWriter& ou
       if (r.valid) {
         e.time = receptionTime(spp);
         e.quality = static_cast<Quality>(r.quality);
-        e.pos = r.pos;
+        e.pos = r.pos - antennaDeltaEcef(in.rover.header, r.pos);  // antenna -> marker
         e.pos_cov = r.pos_cov;
         e.vel = r.vel;
         e.has_velocity = true;
@@ -91,6 +96,7 @@ RunStats runRtk(const SolveConfig& cfg, const GnssInputs& in, SolutionWriter& ou
     if (e.quality == Quality::None) {
       if (!spp.valid) continue;
       e = toSolutionEpoch(spp);
+      e.pos -= antennaDeltaEcef(in.rover.header, e.pos);
     }
     out.write(e);
     ++st.solutions;

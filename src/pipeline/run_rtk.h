@@ -10,8 +10,9 @@
 
 namespace canyon::pipeline {
 
-/// Base position: --base-pos X,Y,Z if given, else the base header's APPROX POSITION XYZ.
-/// Throws InputError/UsageError when neither is usable.
+/// Base antenna position: the marker (--base-pos X,Y,Z if given, else the base header's APPROX
+/// POSITION XYZ) plus the header's ANTENNA: DELTA H/E/N. Throws InputError/UsageError when
+/// neither position is usable.
 Eigen::Vector3d basePosition(const SolveConfig& cfg, const GnssInputs& in);
 
 /// The RTK estimator options of the configuration (masks, systems, stochastic model applied).

@@ -20,6 +20,13 @@ GpsTime receptionTime(const gnss::SppSolution& s) {
   return s.time;
 }
 
+Eigen::Vector3d antennaDeltaEcef(const gnss::ObsHeader& h, const Eigen::Vector3d& near_ecef) {
+  if (h.antenna_delta_hen.isZero()) return Eigen::Vector3d::Zero();
+  const Geodetic g = ecefToGeodetic(near_ecef);
+  const Eigen::Vector3d enu(h.antenna_delta_hen[1], h.antenna_delta_hen[2], h.antenna_delta_hen[0]);
+  return rotEcefToEnu(g.lat, g.lon).transpose() * enu;
+}
+
 SolutionEpoch toSolutionEpoch(const gnss::SppSolution& s) {
   SolutionEpoch e;
   e.time = receptionTime(s);
@@ -57,6 +64,7 @@ RunStats runSpp(const SolveConfig& cfg, const GnssInputs& in, SolutionWriter& ou
       e.pos_cov = f.pos_cov;
       if (f.coasted) ++st.gated_fixes;
     }
+    e.pos -= antennaDeltaEcef(in.rover.header, e.pos);  // antenna -> marker
     out.write(e);
     ++st.solutions;
     ++st.by_quality[static_cast<std::size_t>(e.quality)];

@@ -159,3 +159,36 @@ TEST(RtkRealData, GeonetFixRateNoLowerThanRnx2rtkpAndAgreesWithItsFixes) {
   EXPECT_GE(both, r_fixed * 9 / 10);  // the epochs line up in time (clock-corrected stamps)
   EXPECT_LT(worst, 0.02);
 }
+
+TEST(RtkRealData, AntennaDeltaMovesTheWrittenMarkerNotTheAntenna) {
+  auto s = septentrio();
+  if (!s) GTEST_SKIP() << "skipped: data not found";
+  Diagnostics diag;
+  pipeline::GnssInputs in = pipeline::loadGnssInputs(s->cfg, diag);
+  in.rover.epochs.resize(20);
+  Collect plain;
+  pipeline::runRtk(s->cfg, in, plain);
+  // The rover antenna 1.5 m above its marker and 0.2 m east: the solved antenna stays where it
+  // is, so the written marker must move by that much down and west.
+  in.rover.header.antenna_delta_hen = Eigen::Vector3d(1.5, 0.2, 0.0);
+  Collect shifted;
+  pipeline::runRtk(s->cfg, in, shifted);
+  ASSERT_EQ(plain.epochs.size(), shifted.epochs.size());
+  const Geodetic g = ecefToGeodetic(s->rover_truth);
+  const Eigen::Matrix3d R = rotEcefToEnu(g.lat, g.lon);
+  for (std::size_t k = 0; k < plain.epochs.size(); ++k) {
+    const Eigen::Vector3d d = R * (shifted.epochs[k].pos - plain.epochs[k].pos);
+    EXPECT_NEAR(d.x(), -0.2, 1e-3);
+    EXPECT_NEAR(d.y(), 0.0, 1e-3);
+    EXPECT_NEAR(d.z(), -1.5, 1e-3);
+  }
+  // Same for the base: its antenna delta moves the antenna the DDs are formed from, so a base
+  // delta shifts the rover solution by the same vector.
+  in.rover.header.antenna_delta_hen.setZero();
+  pipeline::GnssInputs in2 = in;
+  in2.base->header.antenna_delta_hen = Eigen::Vector3d(0.5, 0.0, 0.0);
+  Collect base_shift;
+  pipeline::runRtk(s->cfg, in2, base_shift);
+  for (std::size_t k = 0; k < plain.epochs.size(); ++k)
+    EXPECT_NEAR((R * (base_shift.epochs[k].pos - plain.epochs[k].pos)).z(), 0.5, 1e-3);
+}
