@@ -14,6 +14,10 @@ inline constexpr int kNumSystems = 7;
 char systemChar(System s);
 std::optional<System> systemFromChar(char c);
 int systemIndex(System s);  ///< 0..kNumSystems-1, for per-system arrays
+/// The receiver-clock group of a system in single-point positioning: QZSS shares GPS's (QZSST
+/// is steered to GPST and its L1 C/A, L2C and L5 are GPS-interoperable, as RTKLIB treats it), so
+/// its two to four satellites add geometry instead of only estimating their own clock.
+inline int clockSystemIndex(System s) { return systemIndex(s == System::QZS ? System::GPS : s); }
 
 /// A satellite: system and PRN (GLONASS slot number, BeiDou PRN, QZSS PRN 1..10 as in RINEX 3).
 struct SatId {

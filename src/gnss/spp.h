@@ -139,6 +139,7 @@ SppSolution solveSpp(const ObsEpoch& epoch, const NavData& nav, const SppOptions
 /// systems had >= 3 satellites used; once isb_min_samples are collected they constrain the
 /// next epochs with sigma isb_sigma_m, which removes one unknown per extra system and so
 /// strengthens the geometry under blockage. ref is the first system seen (GPS when present).
+/// GLONASS is never constrained (FDMA inter-frequency biases differ per satellite).
 class SppSequence {
  public:
   explicit SppSequence(SppOptions opt) : opt_(std::move(opt)) {}

@@ -52,7 +52,7 @@ std::vector<double> consensusWeights(const std::vector<RangeMeasurement>& meas,
   for (size_t i = 0; i < n; ++i) {
     if (!active[i]) continue;
     act.push_back(i);
-    present[static_cast<size_t>(systemIndex(meas[i].sat.sys))] = true;
+    present[static_cast<size_t>(clockSystemIndex(meas[i].sat.sys))] = true;
   }
   const size_t nsys = static_cast<size_t>(std::count(present.begin(), present.end(), true));
   const size_t k = 4 + nsys;
@@ -92,13 +92,13 @@ std::vector<double> consensusWeights(const std::vector<RangeMeasurement>& meas,
       if (!present[s] || f.clock_valid[s]) continue;
       std::vector<double> r;
       for (size_t i : act)
-        if (static_cast<size_t>(systemIndex(meas[i].sat.sys)) == s) r.push_back(f.residual_m[i]);
+        if (static_cast<size_t>(clockSystemIndex(meas[i].sat.sys)) == s) r.push_back(f.residual_m[i]);
       extra[s] = median(r);
     }
     double cost = 0.0;
     std::vector<double> u(n, std::numeric_limits<double>::infinity());
     for (size_t i : act) {
-      const auto s = static_cast<size_t>(systemIndex(meas[i].sat.sys));
+      const auto s = static_cast<size_t>(clockSystemIndex(meas[i].sat.sys));
       const double v = f.residual_m[i] - extra[s];
       u[i] = v / std::sqrt(varianceFor(meas[i], v));
       cost += std::min(u[i] * u[i], u[i] < 0.0 ? neg * neg * c2 : c2);

@@ -50,8 +50,12 @@ SppSolution SppSequence::solve(const ObsEpoch& epoch, const NavData& nav) {
   const auto r = static_cast<size_t>(ref_);
   if (!sol.clock_valid[r] || used[r] < 3) return sol;
   const auto window = static_cast<size_t>(std::max(opt_.isb_window, 1));
+  // GLONASS is left free: its FDMA signals carry an inter-frequency bias per channel, so its
+  // "system offset" is not one constant and a median constraint would bias the solution (on
+  // the Septentrio static set it adds 0.1 m of 3D error).
+  const auto glo = static_cast<size_t>(systemIndex(System::GLO));
   for (size_t s = 0; s < static_cast<size_t>(kNumSystems); ++s) {
-    if (s == r || !sol.clock_valid[s] || used[s] < 3) continue;
+    if (s == r || s == glo || !sol.clock_valid[s] || used[s] < 3) continue;
     auto& h = isb_[s];
     h.push_back(sol.clock_m[s] - sol.clock_m[r]);
     if (h.size() > window) h.erase(h.begin());

@@ -17,7 +17,7 @@ namespace {
 
 constexpr double kNaNd = std::numeric_limits<double>::quiet_NaN();
 
-int sysIdx(const RangeMeasurement& m) { return systemIndex(m.sat.sys); }
+int sysIdx(const RangeMeasurement& m) { return clockSystemIndex(m.sat.sys); }
 
 bool usable(const RangeMeasurement& m) {
   return std::isfinite(m.pr_m) && std::isfinite(m.variance_m2) && m.variance_m2 > 0.0 &&
@@ -256,7 +256,7 @@ RangeFit robustFit(const std::vector<RangeMeasurement>& meas, const std::vector<
     std::vector<double> u(n, 0.0), abs_u;
     for (size_t i = 0; i < n; ++i) {
       if (!active[i]) continue;
-      const int col = base.clock_col[static_cast<size_t>(systemIndex(meas[i].sat.sys))];
+      const int col = base.clock_col[static_cast<size_t>(clockSystemIndex(meas[i].sat.sys))];
       Eigen::VectorXd h = Eigen::VectorXd::Zero(base.cov.rows());
       const Eigen::Vector3d d = meas[i].sat_pos - fit.pos;
       h.head<3>() = -d / d.norm();
@@ -280,7 +280,7 @@ RangeFit robustFit(const std::vector<RangeMeasurement>& meas, const std::vector<
       wn[i] = iggWeight(u[i] / scale, f * opt.robust_k0, f * opt.robust_k1);
       if (wn[i] > 0.0) {
         ++nonzero;
-        ++per_sys[static_cast<size_t>(systemIndex(meas[i].sat.sys))];
+        ++per_sys[static_cast<size_t>(clockSystemIndex(meas[i].sat.sys))];
       }
     }
     int nsys = 0;
@@ -387,7 +387,7 @@ WlsResult solveWls(const std::vector<RangeMeasurement>& meas, const WlsOptions& 
     if (r.used[i]) {
       ++r.num_used;
       azel.push_back(azimuthElevation(r.pos, meas[i].sat_pos));
-      group.push_back(dop_group[static_cast<size_t>(systemIndex(meas[i].sat.sys))]);
+      group.push_back(dop_group[static_cast<size_t>(clockSystemIndex(meas[i].sat.sys))]);
     }
     if (r.excluded[i]) ++r.num_excluded;
   }
