@@ -5,6 +5,7 @@
 //
 //   frontend_sim_report DIR [--detector oracle|oracle-boxes|oracle-moving|PATH]
 //       [--every-frame] [--frames N] [--margin PX] [--motion PX] [--epipolar PX] [--label TEXT]
+//       [--baseline FRAMES] [--sigmas K]     (FrontendOptions::baseline_frames / _noise_sigmas)
 //
 // oracle: the labels' pixels of every dynamic-class object, moving or parked; oracle-boxes:
 // their bounding boxes (what a box detector marks); oracle-moving: moving objects only. The
@@ -38,6 +39,8 @@ struct Args {
   long frames = 0;
   int margin = 0;
   double motion = -1, epipolar = -1;
+  int baseline = -1;
+  double sigmas = -1;
 };
 
 double pct(const std::vector<float>& v, double q) {
@@ -84,6 +87,8 @@ int main(int argc, char** argv) {
     else if (k == "--motion") a.motion = std::stod(val());
     else if (k == "--epipolar") a.epipolar = std::stod(val());
     else if (k == "--label") a.label = val();
+    else if (k == "--baseline") a.baseline = std::stoi(val());
+    else if (k == "--sigmas") a.sigmas = std::stod(val());
     else if (!k.starts_with("--") && a.dir.empty()) a.dir = k;
     else {
       std::fprintf(stderr, "unknown argument %s\n", k.c_str());
@@ -100,6 +105,8 @@ int main(int argc, char** argv) {
     fo.mask_margin_px = a.margin;
     if (a.motion > 0) fo.filter.motion_threshold_px = a.motion;
     if (a.epipolar > 0) fo.filter.epipolar_threshold_px = a.epipolar;
+    if (a.baseline >= 0) fo.baseline_frames = a.baseline;
+    if (a.sigmas >= 0) fo.baseline_noise_sigmas = a.sigmas;
     Frontend fe = Frontend::fromCalibrationFile(a.dir + "/calib.yaml", fo);
 
     std::unique_ptr<Detector> det;
@@ -135,7 +142,11 @@ int main(int argc, char** argv) {
     s2.border_px = 2;
     s5.border_px = 5;
     DynamicScore score0, score2, score5;
-    long by_model[4][4] = {};  // [model][parked obs, parked lost, mover obs, mover missed], border 2
+    long by_model[4][4] = {};
+  // Long-baseline test on parked / mover observations (border 2): [parked, mover][epipolar
+  // failed, motion failed (reprojection), motion failed (flow), cheirality failed, run]
+  long base_fail[2][5] = {};
+  std::vector<float> parked_epi_ratio, parked_mot_ratio, mover_epi_ratio, mover_mot_ratio;  // [model][parked obs, parked lost, mover obs, mover missed], border 2
     std::vector<double> fe_ms;
     double fe_cpu_ms = 0.0;
     long frames = 0, keyframes = 0;
@@ -159,6 +170,20 @@ int main(int argc, char** argv) {
         long* m = by_model[static_cast<int>(out.model)];
         if (t == FeatureTruth::kParked) ++m[0], m[1] += !ft.usable();
         if (t == FeatureTruth::kMoving) ++m[2], m[3] += ft.cls() != FeatureClass::kDynamic;
+        const BaselineTest& b = ft.decision.baseline;
+        if ((t == FeatureTruth::kParked || t == FeatureTruth::kMoving) && ft.region && b.frames > 0) {
+          const int k = t == FeatureTruth::kParked ? 0 : 1;
+          base_fail[k][0] += b.epipolar_failed;
+          base_fail[k][1] += b.motion_failed && b.motion_test == MotionTest::kReprojection;
+          base_fail[k][2] += b.motion_failed && b.motion_test == MotionTest::kFlow;
+          base_fail[k][3] += b.motion_failed && b.motion_test == MotionTest::kCheirality;
+          ++base_fail[k][4];
+          auto& er = k == 0 ? parked_epi_ratio : mover_epi_ratio;
+          auto& mr = k == 0 ? parked_mot_ratio : mover_mot_ratio;
+          if (std::isfinite(b.epipolar_px)) er.push_back(static_cast<float>(b.epipolar_px / b.epipolar_limit_px));
+          if (b.motion_test == MotionTest::kReprojection || b.motion_test == MotionTest::kFlow)
+            mr.push_back(static_cast<float>(b.motion_px / b.motion_limit_px));
+        }
       }
       ++frames;
     }
@@ -188,6 +213,13 @@ int main(int argc, char** argv) {
                 pct(s.miss_passed_motion_px, 0.9));
     std::printf("parked features not kept: epipolar failed %ld, motion failed %ld, other %ld\n",
                 s.parked_epipolar_failed, s.parked_motion_failed, s.parked_other);
+    for (int k = 0; k < 2; ++k)
+      std::printf("long baseline on %s candidates: run %ld, epipolar failed %ld, reprojection failed %ld, flow failed "
+                  "%ld, cheirality failed %ld; residual/limit p50 / p90: epipolar %.2f / %.2f, motion %.2f / %.2f\n",
+                  k == 0 ? "parked" : "mover", base_fail[k][4], base_fail[k][0], base_fail[k][1], base_fail[k][2],
+                  base_fail[k][3], pct(k == 0 ? parked_epi_ratio : mover_epi_ratio, 0.5),
+                  pct(k == 0 ? parked_epi_ratio : mover_epi_ratio, 0.9), pct(k == 0 ? parked_mot_ratio : mover_mot_ratio, 0.5),
+                  pct(k == 0 ? parked_mot_ratio : mover_mot_ratio, 0.9));
     for (int m = 1; m < 4; ++m)
       std::printf("model %s: parked lost %ld of %ld, movers missed %ld of %ld\n", toString(static_cast<MotionModel>(m)),
                   by_model[m][1], by_model[m][0], by_model[m][3], by_model[m][2]);

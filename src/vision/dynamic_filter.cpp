@@ -18,6 +18,8 @@ double quantile(std::vector<double> v, double q) {
 
 cv::Point2d cvPt(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
 
+constexpr double kMinAngleFlowPx = 5.0;  ///< static features measuring the epipolar-line angle noise
+
 Eigen::Vector2d applyH(const Eigen::Matrix3d& H, const Eigen::Vector2d& x) {
   const Eigen::Vector3d y = H * x.homogeneous();
   return y.head<2>() / y.z();
@@ -60,6 +62,19 @@ std::string FeatureDecision::reason() const {
   } else if (test) {
     s += fmt::format("{} {} {:.2f} px, limit {:.2f}{}", std::isnan(epipolar_px) ? ":" : ",", test, motion_px,
                      motion_limit_px, motion_failed ? " (failed)" : "");
+  }
+  if (baseline.frames > 0) {
+    s += fmt::format("; over {} frames ({})", baseline.frames, toString(baseline.model));
+    if (!std::isnan(baseline.epipolar_px))
+      s += fmt::format(": epipolar {:.2f} px, limit {:.2f}{}", baseline.epipolar_px, baseline.epipolar_limit_px,
+                       baseline.epipolar_failed ? " (failed)" : "");
+    const char* btest = baseline.motion_test == MotionTest::kFlow           ? "flow"
+                        : baseline.motion_test == MotionTest::kReprojection ? "reprojection"
+                        : baseline.motion_test == MotionTest::kCheirality   ? "cheirality"
+                                                                            : nullptr;
+    if (btest)
+      s += fmt::format("{} {} {:.2f} px, limit {:.2f}{}", std::isnan(baseline.epipolar_px) ? ":" : ",", btest,
+                       baseline.motion_px, baseline.motion_limit_px, baseline.motion_failed ? " (failed)" : "");
   }
   return s;
 }
@@ -104,6 +119,7 @@ FilterResult DynamicFilter::apply(const std::vector<FilterFeature>& in) const {
   if (r.median_static_flow_px < options_.zero_flow_px) {
     r.model = MotionModel::kZeroFlow;
     testFlow(in, r);
+    applyNoiseFloor(in, r);
     return r;
   }
   std::vector<cv::Point2d> a, b;
@@ -123,11 +139,79 @@ FilterResult DynamicFilter::apply(const std::vector<FilterFeature>& in) const {
       r.H = H;
       testFlow(in, r);
       testPnpInHomography(in, stat, r);
+      applyNoiseFloor(in, r);
       return r;
     }
   }
   testEpipolar(in, stat, r);
+  applyNoiseFloor(in, r);
   return r;
+}
+
+void DynamicFilter::applyNoiseFloor(const std::vector<FilterFeature>& in, FilterResult& r) const {
+  if (options_.noise_sigmas <= 0.0 || r.model == MotionModel::kNone) return;
+  std::vector<double> epi, ang, flow, reproj;
+  auto flowPx = [&](const FilterFeature& q) { return (toPx(q.xn_cur) - toPx(q.xn_prev)).norm(); };
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const FeatureDecision& d = r.decisions[i];
+    if (!in[i].has_prev || in[i].region != 0) continue;
+    if (std::isfinite(d.epipolar_px)) {
+      epi.push_back(d.epipolar_px);
+      // Across-line residual per px of flow: an error of the estimated motion direction turns
+      // every epipolar line by a small angle about the epipole, which moves a point by that
+      // angle times its flow; only long flows measure it above the pixel noise.
+      if (const double fl = flowPx(in[i]); fl >= kMinAngleFlowPx) ang.push_back(d.epipolar_px / fl);
+    }
+    if (d.motion_test == MotionTest::kFlow) flow.push_back(d.motion_px);
+    if (d.motion_test == MotionTest::kReprojection) reproj.push_back(d.motion_px);
+  }
+  // 1-D normal: median |d| = 0.6745 sigma; norm of a 2-D normal: median = 1.1774 sigma.
+  const double s_epi = epi.size() >= static_cast<std::size_t>(options_.min_static) ? 1.4826 * quantile(epi, 0.5) : 0.0;
+  const double s_flow = flow.size() >= static_cast<std::size_t>(options_.min_static) ? quantile(flow, 0.5) / 1.1774 : 0.0;
+  const double s_rep =
+      reproj.size() >= static_cast<std::size_t>(options_.min_pnp) ? quantile(reproj, 0.5) / 1.1774 : 0.0;
+  const double s_ang = ang.size() >= static_cast<std::size_t>(options_.min_static) ? 1.4826 * quantile(ang, 0.5) : 0.0;
+  r.sigma_epipolar_px = s_epi;
+  r.sigma_motion_px = std::max(s_flow, s_rep);
+  const double k = options_.noise_sigmas;
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    FeatureDecision& d = r.decisions[i];
+    if (!in[i].has_prev) continue;
+    const double scale = d.region ? 1.0 : options_.outlier_threshold_scale;
+    if (std::isfinite(d.epipolar_px)) {
+      const double base = options_.epipolar_threshold_px;
+      d.epipolar_limit_px = std::max({base, k * s_epi, k * s_ang * flowPx(in[i])}) * scale;
+      d.epipolar_failed = d.epipolar_px > d.epipolar_limit_px;
+    }
+    if (d.motion_test == MotionTest::kFlow || d.motion_test == MotionTest::kReprojection) {
+      // The fixed part of the limit (the depth allowance of the reprojection test stays).
+      const double base = d.motion_test == MotionTest::kFlow ? options_.motion_threshold_px
+                                                             : options_.reprojection_threshold_px;
+      const double sigma = d.motion_test == MotionTest::kFlow ? s_flow : s_rep;
+      d.motion_limit_px += (std::max(base, k * sigma) - base) * scale;
+      d.motion_failed = d.motion_px > d.motion_limit_px;
+    }
+    if (d.cls != FeatureClass::kNew && d.cls != FeatureClass::kUnverified) classify(d);
+  }
+}
+
+void combineBaseline(FeatureDecision& d, const FeatureDecision& far, MotionModel model, int frames) {
+  if (frames <= 0 || model == MotionModel::kNone || far.cls == FeatureClass::kNew ||
+      far.cls == FeatureClass::kUnverified)
+    return;
+  BaselineTest& b = d.baseline;
+  b.frames = frames;
+  b.model = model;
+  b.epipolar_px = far.epipolar_px;
+  b.epipolar_limit_px = far.epipolar_limit_px;
+  b.motion_px = far.motion_px;
+  b.motion_limit_px = far.motion_limit_px;
+  b.motion_test = far.motion_test;
+  b.epipolar_failed = far.epipolar_failed;
+  b.motion_failed = far.motion_failed;
+  if (!d.region) return;
+  if (d.cls == FeatureClass::kUnverified) d.cls = far.cls;
+  else if (d.cls == FeatureClass::kCandidateKept && b.failed()) d.cls = FeatureClass::kDynamic;
 }
 
 void DynamicFilter::testFlow(const std::vector<FilterFeature>& in, FilterResult& r) const {
@@ -269,7 +353,8 @@ void DynamicFilter::testEpipolar(const std::vector<FilterFeature>& in, const std
     const Eigen::Vector2d x0 = toPx(q.xn_prev), x1 = toPx(q.xn_cur);
     const Eigen::Vector3d l = r.F * x0.homogeneous();
     d.epipolar_px = std::abs(x1.homogeneous().dot(l)) / std::max(1e-12, l.head<2>().norm());
-    d.epipolar_failed = d.epipolar_px > options_.epipolar_threshold_px * scale;
+    d.epipolar_limit_px = options_.epipolar_threshold_px * scale;
+    d.epipolar_failed = d.epipolar_px > d.epipolar_limit_px;
 
     if (r.pnp_ok) reprojectionTest(q, R, t, d);
     if (d.motion_test == MotionTest::kNone && have_motion) {

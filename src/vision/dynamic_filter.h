@@ -45,6 +45,30 @@
 //    Features without a previous position are kNew; with fewer than min_static static features
 //    no model is built and everything with a previous position is kUnverified.
 // Every decision keeps the residuals and the test that failed, for evaluation.
+//
+// 4. Long baseline (the front-end's track test). Between two frames at 10 Hz a distant walker,
+//    a car ahead driving our way or far crossing traffic moves 0.6-1.0 px: below the limits
+//    above, which must sit well above the tracking noise. The same tests over n frames (each
+//    feature's observation n frames back as "previous", the camera motion over those n frames
+//    again from S alone, the stereo point of that frame) see n times the object's motion,
+//    while the tracking noise of a KLT track grows only like sqrt(n) (a random walk of
+//    per-frame errors) and the depth-noise allowance grows with the translation by itself.
+//    The front-end therefore grows the fixed limits by sqrt(n) over n frames (vtest.avi's
+//    static camera: without it, background corners dragged by passing people over 5 frames
+//    cost 0.03 of precision), and the limits also come from the data, not from a per-dataset
+//    setting: with
+//    noise_sigmas = k > 0, each limit is max(the fixed limit, k sigma), sigma the robust spread
+//    of the same residual over S on this baseline (epipolar: 1.4826 median |d|, a 1-D normal,
+//    and, per feature, k sigma_a |x1 - x0| with sigma_a = 1.4826 median(|d| / |x1 - x0|) over
+//    the static features with >= 5 px of flow: an error of the estimated motion direction
+//    turns the epipolar lines about the epipole, moving a point across its line in
+//    proportion to its flow, so near objects (a parked car) see more of it than the far
+//    facades that dominate S; flow / reprojection: median |r| / 1.1774, the median of a 2-D
+//    normal's norm). S contains
+//    the undetected movers and bad tracks too, which the median ignores. combineBaseline()
+//    records that test in the decision (FeatureDecision::baseline) and makes a candidate that
+//    fails it kDynamic; features outside regions keep their two-frame class (a drifting
+//    background track is not worth a dropped feature).
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -74,6 +98,8 @@ struct DynamicFilterOptions {
   double min_cheirality_parallax_px = 2.0; ///< cheirality test abstains below, px
   int min_static = 12;                     ///< static features needed to build a model
   int min_pnp = 10;                        ///< static stereo features needed for PnP
+  double noise_sigmas = 0.0;               ///< > 0: every limit is at least this many robust
+                                           ///< sigmas of the static set's residuals (step 4)
 };
 
 enum class FeatureClass : uint8_t {
@@ -84,6 +110,7 @@ enum class FeatureClass : uint8_t {
   kOutlier,        ///< outside every region, failed a test
   kUnverified,     ///< no camera-motion model this frame (too few static features)
 };
+
 
 enum class MotionModel : uint8_t { kNone, kZeroFlow, kHomography, kEpipolar };
 
@@ -104,18 +131,41 @@ struct FilterFeature {
   double depth_sigma_m = 0.0;                          ///< its depth standard deviation, m
 };
 
+/// The dual validation over a longer baseline (step 4), as recorded in a decision.
+struct BaselineTest {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  int frames = 0;                    ///< baseline in frames; 0: not run
+  MotionModel model = MotionModel::kNone;
+  double epipolar_px = kNaN, epipolar_limit_px = kNaN;
+  double motion_px = kNaN, motion_limit_px = kNaN;
+  MotionTest motion_test = MotionTest::kNone;
+  bool epipolar_failed = false;
+  bool motion_failed = false;
+  /// Where the reprojection test ran, it decides alone: over several frames the epipolar
+  /// distance of NEAR static points (large flow) grows with the error of the estimated motion
+  /// direction, which the static set (mostly far, small flow) does not show in its spread; on
+  /// the simulator it flagged 29 % of the parked-car features, the reprojection test 0.2 %.
+  bool failed() const {
+    return motion_failed || (epipolar_failed && motion_test != MotionTest::kReprojection);
+  }
+};
+
 struct FeatureDecision {
   uint64_t id = 0;
   FeatureClass cls = FeatureClass::kNew;
   uint8_t region = 0;
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   double epipolar_px = kNaN;        ///< distance to the epipolar line (kEpipolar model)
+  double epipolar_limit_px = kNaN;  ///< the threshold it was compared with, px
   double motion_px = kNaN;          ///< motion-consistency residual (flow / reprojection), px
   double motion_limit_px = kNaN;    ///< the threshold it was compared with, px
   double depth0_m = kNaN;           ///< cheirality: triangulated depth in the previous frame
   MotionTest motion_test = MotionTest::kNone;
   bool epipolar_failed = false;
   bool motion_failed = false;
+  BaselineTest baseline;            ///< the long-baseline test (frames 0: not run)
+  /// Either test failed, on two frames or on the long baseline.
+  bool anyFailed() const { return epipolar_failed || motion_failed || baseline.failed(); }
   /// e.g. "dynamic: epipolar 3.2 px > 1.0" or "kept candidate: epipolar 0.3, reprojection 0.8".
   std::string reason() const;
 };
@@ -124,6 +174,8 @@ struct FilterResult {
   MotionModel model = MotionModel::kNone;
   int static_count = 0;               ///< |S|
   double median_static_flow_px = 0.0;
+  double sigma_epipolar_px = 0.0;     ///< robust spread of S's residuals (noise_sigmas > 0)
+  double sigma_motion_px = 0.0;       ///< the same for the flow / reprojection residual
   int f_inliers = 0;                  ///< RANSAC inliers of E/F among S (kEpipolar)
   bool pnp_ok = false;
   int pnp_inliers = 0;
@@ -152,10 +204,18 @@ class DynamicFilter {
   /// untouched) without a usable stereo point.
   bool reprojectionTest(const FilterFeature& q, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
                         FeatureDecision& d) const;
+  /// noise_sigmas > 0: raises the limits to k robust sigmas of S's residuals, reclassifies.
+  void applyNoiseFloor(const std::vector<FilterFeature>& in, FilterResult& r) const;
 
   double fx_, fy_, cx_, cy_;
   DynamicFilterOptions options_;
 };
+
+/// Records the long-baseline decision `far` (of a DynamicFilter::apply over `frames` frames,
+/// model `model`) in d.baseline; a candidate failing it becomes kDynamic, and a candidate the
+/// two-frame test could not verify (kUnverified) takes the long-baseline class. Features
+/// outside regions keep their class.
+void combineBaseline(FeatureDecision& d, const FeatureDecision& far, MotionModel model, int frames);
 
 const char* toString(FeatureClass c);
 const char* toString(MotionModel m);

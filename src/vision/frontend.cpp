@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
@@ -42,7 +43,12 @@ int FrontendFrame::count(FeatureClass c) const {
 Frontend::Frontend(CameraModel left, std::optional<CameraModel> right, const Eigen::Isometry3d& T_c0_c1,
                    FrontendOptions options)
     : left_(left), options_(options), tracker_(left, options.tracker), keyframes_(options.keyframe),
-      filter_(left, options.filter), propagator_(options.propagation) {
+      filter_(left, options.filter), propagator_(options.propagation),
+      far_filter_(left, [&] {
+        DynamicFilterOptions o = options.filter;
+        o.noise_sigmas = options.baseline_noise_sigmas;
+        return o;
+      }()) {
   if (right) stereo_.emplace(left, *right, T_c0_c1, options.stereo);
 }
 
@@ -73,6 +79,7 @@ void Frontend::reset() {
   keyframes_.reset();
   propagator_ = MaskPropagator(options_.propagation);
   prev_.clear();
+  history_.clear();
   dynamic_age_.clear();
   moving_.clear();
   last_mask_.release();
@@ -169,13 +176,15 @@ FrontendFrame Frontend::process(const StereoFrame& frame, const cv::Mat& mask,
       }
     }
   }
-  const FilterResult fr = filter_.apply(in);
+  FilterResult fr = filter_.apply(in);
+  testBaseline(in, fr.decisions);
   out.model = fr.model;
   out.pnp_ok = fr.pnp_ok;
   out.T_c1_c0 = fr.T_c1_c0;
 
   // 7: output and bookkeeping for the next frame.
   std::unordered_map<uint64_t, PrevObs> next_prev;
+  std::unordered_map<uint64_t, HistObs> next_hist;
   std::unordered_map<uint64_t, int> next_age;
   std::unordered_set<uint64_t> next_moving;
   std::vector<uint64_t> drop;
@@ -213,11 +222,19 @@ FrontendFrame Frontend::process(const StereoFrame& frame, const cv::Mat& mask,
       }
       if (age <= options_.dynamic_hold_frames) next_age[t.id] = age;
     }
-    if (d.epipolar_failed || d.motion_failed || o.held) next_moving.insert(t.id);
+    if (d.epipolar_failed || d.motion_failed || (o.region && d.baseline.failed()) || o.held)
+      next_moving.insert(t.id);
     const bool gone = (options_.drop_outliers && o.decision.cls == FeatureClass::kOutlier) ||
                       (options_.drop_dynamic && o.decision.cls == FeatureClass::kDynamic);
     if (gone) drop.push_back(t.id);
-    else next_prev.emplace(t.id, p);
+    else {
+      next_prev.emplace(t.id, p);
+      next_hist.emplace(t.id, HistObs{t.xn, p.p_c, p.depth_sigma_m, p.has_point});
+    }
+  }
+  if (options_.baseline_frames >= 2) {
+    history_.push_back(std::move(next_hist));
+    while (static_cast<int>(history_.size()) > options_.baseline_frames) history_.pop_front();
   }
   if (fresh) propagator_.reset(out.mask, anchors);
   last_mask_ = out.mask;
@@ -228,6 +245,55 @@ FrontendFrame Frontend::process(const StereoFrame& frame, const cv::Mat& mask,
   out.timing.filter_ms = msSince(t_filter);
   out.timing.total_ms = msSince(t_start);
   return out;
+}
+
+void Frontend::testBaseline(const std::vector<FilterFeature>& in, std::vector<FeatureDecision>& decisions) const {
+  const int n_hist = static_cast<int>(history_.size());
+  const int max_age = std::min(options_.baseline_frames, n_hist);
+  if (max_age < 2) return;
+  // Age of each feature's oldest observation within the window (tracks are continuous: an id
+  // seen a frames back was seen in every frame since).
+  auto hist = [&](int age) -> const std::unordered_map<uint64_t, HistObs>& { return history_[n_hist - age]; };
+  std::vector<int> age(in.size(), 0);
+  std::vector<bool> wanted(max_age + 1, false);
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    if (!in[i].has_prev) continue;
+    for (int a = max_age; a >= 2; --a)
+      if (hist(a).count(in[i].id)) {
+        age[i] = a;
+        break;
+      }
+    if (age[i] >= 2 && in[i].region) wanted[age[i]] = true;
+  }
+  for (int a = 2; a <= max_age; ++a) {
+    if (!wanted[a]) continue;  // no candidate needs this baseline
+    const auto& h = hist(a);
+    std::vector<FilterFeature> far(in.size());
+    for (std::size_t i = 0; i < in.size(); ++i) {
+      far[i].id = in[i].id;
+      far[i].xn_cur = in[i].xn_cur;
+      far[i].region = in[i].region;
+      if (!in[i].has_prev) continue;
+      const auto it = h.find(in[i].id);
+      if (it == h.end()) continue;
+      far[i].has_prev = true;
+      far[i].xn_prev = it->second.xn;
+      if (it->second.has_point) {
+        far[i].p_prev_c = it->second.p_c;
+        far[i].depth_sigma_m = it->second.depth_sigma_m;
+      }
+    }
+    // The fixed limits are the two-frame ones grown like a random walk of per-frame tracking
+    // errors (sqrt(a)); the static set's spread can raise them further (noise_sigmas).
+    DynamicFilterOptions fo = far_filter_.options();
+    const double g = std::sqrt(static_cast<double>(a));
+    fo.epipolar_threshold_px *= g;
+    fo.reprojection_threshold_px *= g;
+    fo.motion_threshold_px *= g;
+    const FilterResult fr = DynamicFilter(left_, fo).apply(far);
+    for (std::size_t i = 0; i < in.size(); ++i)
+      if (age[i] == a) combineBaseline(decisions[i], fr.decisions[i], fr.model, a);
+  }
 }
 
 }  // namespace canyon::vision

@@ -13,6 +13,10 @@
 //  5. StereoMatcher                  left->right KLT, rectified-epipolar check, depth;
 //  6. DynamicFilter                  mask candidates + epipolar + motion consistency, using
 //                                    last frame's stereo points for the metric motion test;
+//                                    then the same tests over the track's last
+//                                    baseline_frames frames (dynamic_filter.h, step 4), the
+//                                    camera motion over them from the static set, limits
+//                                    from the static set's residual spread;
 //  7. bookkeeping                    outliers stop being tracked (drop_outliers); dynamic
 //                                    features are kept tracked but flagged, so their motion
 //                                    steers the mask and the flags stay visible.
@@ -20,6 +24,7 @@
 // a RANSAC over all features would silently remove the moving ones before they are judged.
 #include <cmath>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -61,6 +66,11 @@ struct FrontendOptions {
   int dynamic_hold_frames = 10;   ///< a confirmed-dynamic track stays dynamic this many
                                   ///< frames while still inside a region (a walker's planted
                                   ///< foot, a car pausing), frames
+  int baseline_frames = 5;        ///< long-baseline test over up to this many frames (a track
+                                  ///< of age a in [2, baseline_frames] uses its observation a
+                                  ///< frames back); < 2: two-frame tests only
+  double baseline_noise_sigmas = 3.0;  ///< its limits: at least this many robust sigmas of
+                                       ///< the static set's residuals on that baseline
 };
 
 enum class MaskSource : uint8_t { kNone, kGiven, kProvider, kPropagated };
@@ -146,6 +156,17 @@ class Frontend {
   DynamicFilter filter_;
   MaskPropagator propagator_;
   MaskProvider provider_;
+  struct HistObs {
+    Eigen::Vector2d xn = Eigen::Vector2d::Zero();
+    Eigen::Vector3d p_c = Eigen::Vector3d::Zero();
+    double depth_sigma_m = 0.0;
+    bool has_point = false;
+  };
+  /// Runs the long-baseline tests and records them in out.features[i].decision.
+  void testBaseline(const std::vector<FilterFeature>& in, std::vector<FeatureDecision>& decisions) const;
+
+  DynamicFilter far_filter_;                       ///< the filter with noise_sigmas for step 4
+  std::deque<std::unordered_map<uint64_t, HistObs>> history_;  ///< back(): the previous frame
   std::unordered_map<uint64_t, PrevObs> prev_;
   std::unordered_map<uint64_t, int> dynamic_age_;  ///< frames since last confirmed dynamic
   std::unordered_set<uint64_t> moving_;             ///< ids whose last test found motion

@@ -146,3 +146,76 @@ TEST(DynamicFilter, TooFewStaticFeaturesLeavesUnverified) {
   EXPECT_EQ(r.decisions.back().cls, FeatureClass::kNew);
   EXPECT_FALSE(usable(FeatureClass::kUnverified));
 }
+
+TEST(DynamicFilter, NoiseFloorScalesLimitsWithTheStaticSpread) {
+  // The same scene with 4x the tracking noise (a long baseline): fixed limits flag the
+  // standing object and static features; limits from the static spread keep them, and a
+  // mover well above the noise is still caught.
+  Scene s;
+  s.pixel_noise = 0.6;
+  const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
+  s.add(150, {-10, -3, 8}, {10, 2, 30}, I, 0, Eigen::Vector3d::Zero());
+  s.add(20, {-3, 0, 10}, {-2, 1.7, 11}, I, 1, Eigen::Vector3d::Zero());  // standing
+  s.add(20, {1, 0, 10}, {2, 1.7, 11}, I, 2, {0.12, 0.0, 0.0});           // walking, ~5.5 px
+  DynamicFilterOptions o;
+  o.zero_flow_px = 2.0;  // this much noise is not camera motion
+  const FilterResult fixed = DynamicFilter(kCam, o).apply(s.features);
+  ASSERT_EQ(fixed.model, MotionModel::kZeroFlow);
+  o.noise_sigmas = 3.0;
+  const FilterResult adaptive = DynamicFilter(kCam, o).apply(s.features);
+  ASSERT_EQ(adaptive.model, MotionModel::kZeroFlow);
+  // sigma of each axis is 0.6 * sqrt(2) (noise in both frames): the estimate must be close.
+  EXPECT_NEAR(adaptive.sigma_motion_px, 0.6 * std::sqrt(2.0), 0.2);
+  EXPECT_LT(countIf(fixed, 150, 170, FeatureClass::kCandidateKept), 20);
+  EXPECT_GE(countIf(adaptive, 150, 170, FeatureClass::kCandidateKept), 19);
+  EXPECT_GE(countIf(adaptive, 0, 150, FeatureClass::kStatic), 147);
+  EXPECT_EQ(countIf(adaptive, 170, 190, FeatureClass::kDynamic), 20);
+  EXPECT_GT(adaptive.decisions[160].motion_limit_px, 3.0 * 0.6 * std::sqrt(2.0) - 0.5);
+}
+
+TEST(DynamicFilter, CombineBaselineRecordsAndDecides) {
+  FeatureDecision near;  // passed on two frames
+  near.region = 3;
+  near.cls = FeatureClass::kCandidateKept;
+  FeatureDecision far;
+  far.region = 3;
+  far.cls = FeatureClass::kDynamic;
+  far.motion_test = MotionTest::kReprojection;
+  far.motion_px = 6.0;
+  far.motion_limit_px = 2.5;
+  far.motion_failed = true;
+  far.epipolar_px = 0.4;
+  far.epipolar_limit_px = 1.0;
+  FeatureDecision d = near;
+  combineBaseline(d, far, MotionModel::kEpipolar, 5);
+  EXPECT_EQ(d.cls, FeatureClass::kDynamic);
+  EXPECT_EQ(d.baseline.frames, 5);
+  EXPECT_TRUE(d.anyFailed());
+  EXPECT_NE(d.reason().find("over 5 frames (epipolar)"), std::string::npos) << d.reason();
+  EXPECT_NE(d.reason().find("reprojection 6.00 px, limit 2.50 (failed)"), std::string::npos) << d.reason();
+  // With a reprojection test the long-baseline epipolar distance is recorded, not decisive.
+  far.motion_failed = false;
+  far.epipolar_px = 3.0;
+  far.epipolar_failed = true;
+  d = near;
+  combineBaseline(d, far, MotionModel::kEpipolar, 5);
+  EXPECT_EQ(d.cls, FeatureClass::kCandidateKept);
+  EXPECT_TRUE(d.baseline.epipolar_failed);
+  // Without one (mono) it decides.
+  far.motion_test = MotionTest::kCheirality;
+  d = near;
+  combineBaseline(d, far, MotionModel::kEpipolar, 5);
+  EXPECT_EQ(d.cls, FeatureClass::kDynamic);
+  // Outside regions the class stays; an unverified candidate takes the long-baseline class.
+  d = near;
+  d.region = 0;
+  d.cls = FeatureClass::kStatic;
+  combineBaseline(d, far, MotionModel::kEpipolar, 5);
+  EXPECT_EQ(d.cls, FeatureClass::kStatic);
+  EXPECT_EQ(d.baseline.frames, 5);
+  d = near;
+  d.cls = FeatureClass::kUnverified;
+  far.cls = FeatureClass::kCandidateKept;
+  combineBaseline(d, far, MotionModel::kEpipolar, 5);
+  EXPECT_EQ(d.cls, FeatureClass::kCandidateKept);
+}

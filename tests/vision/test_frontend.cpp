@@ -147,3 +147,78 @@ TEST(Frontend, FromCalibrationYaml) {
   EXPECT_EQ(fe.tracker().camera().distortionModel(), DistortionModel::kRadTan);
   EXPECT_THROW(Frontend::fromCalibrationFile("/nonexistent/calib.yaml"), InputError);
 }
+
+namespace {
+
+// Still background; object A drifts 0.6 px per frame to the right (below the two-frame flow
+// limit of 1.25 px), object B stands still. Both are masked. Sub-pixel shifts by warpAffine.
+StereoFrame slowScene(int i, cv::Rect* box_a, cv::Rect* box_b) {
+  static const cv::Mat bg = texture({320, 240}, 21), a = texture({60, 60}, 22), b = texture({60, 60}, 23);
+  StereoFrame f;
+  f.index = static_cast<std::size_t>(i);
+  f.stamp_ns = i * 100'000'000LL;
+  f.left = bg.clone();
+  const double dx = 0.6 * i;
+  cv::Mat canvas = f.left.clone();
+  cv::Mat shifted;
+  const cv::Mat M = (cv::Mat_<double>(2, 3) << 1, 0, dx, 0, 1, 0);
+  cv::Mat big(240, 320, CV_8U, cv::Scalar(0)), sel(240, 320, CV_8U, cv::Scalar(0));
+  a.copyTo(big(cv::Rect(40, 90, 60, 60)));
+  sel(cv::Rect(40, 90, 60, 60)).setTo(255);
+  cv::Mat big_w, sel_w;
+  cv::warpAffine(big, big_w, M, big.size(), cv::INTER_LINEAR);
+  cv::warpAffine(sel, sel_w, M, sel.size(), cv::INTER_LINEAR);
+  big_w.copyTo(f.left, sel_w > 128);
+  b.copyTo(f.left(cv::Rect(200, 90, 60, 60)));
+  *box_a = cv::Rect(40 + static_cast<int>(std::floor(dx)), 90, 61, 60);
+  *box_b = cv::Rect(200, 90, 60, 60);
+  return f;
+}
+
+struct SlowCounts {
+  int a_dynamic = 0, a_obs = 0, b_kept = 0, b_obs = 0, long_run = 0;
+};
+
+SlowCounts runSlowScene(int baseline_frames) {
+  FrontendOptions o;
+  o.tracker.max_features = 150;
+  o.tracker.min_distance_px = 12;
+  o.baseline_frames = baseline_frames;
+  Frontend fe(kCam, std::nullopt, Eigen::Isometry3d::Identity(), o);
+  SlowCounts c;
+  for (int i = 0; i < 10; ++i) {
+    cv::Rect box_a, box_b;
+    const StereoFrame f = slowScene(i, &box_a, &box_b);
+    cv::Mat mask(f.left.size(), CV_8U, cv::Scalar(0));
+    mask(box_a).setTo(1);
+    mask(box_b).setTo(2);
+    const FrontendFrame out = fe.process(f, mask);
+    if (i < 5) continue;  // from frame 5 on every track has the full baseline
+    const cv::Rect inner_a(box_a.x + 8, box_a.y + 8, box_a.width - 16, box_a.height - 16);
+    const cv::Rect inner_b(box_b.x + 8, box_b.y + 8, box_b.width - 16, box_b.height - 16);
+    for (const FrameFeature& ft : out.features) {
+      if (ft.track_length < 6) continue;
+      c.long_run += ft.decision.baseline.frames > 0;
+      if (inner_a.contains(ft.px_left)) ++c.a_obs, c.a_dynamic += ft.cls() == FeatureClass::kDynamic;
+      if (inner_b.contains(ft.px_left)) ++c.b_obs, c.b_kept += ft.cls() == FeatureClass::kCandidateKept;
+    }
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST(Frontend, LongBaselineCatchesASlowMover) {
+  // Two frames: 0.6 px of motion passes the 1.25 px flow limit; five frames: 3 px fails it.
+  const SlowCounts two = runSlowScene(0), five = runSlowScene(5);
+  ASSERT_GE(two.a_obs, 15);
+  ASSERT_GE(five.a_obs, 15);
+  ASSERT_GE(five.b_obs, 15);
+  std::printf("slow mover flagged: two-frame %d / %d, five-frame %d / %d; standing kept %d / %d\n", two.a_dynamic,
+              two.a_obs, five.a_dynamic, five.a_obs, five.b_kept, five.b_obs);
+  EXPECT_LT(two.a_dynamic, two.a_obs / 4);
+  EXPECT_EQ(two.long_run, 0);
+  EXPECT_GT(five.long_run, 0);
+  EXPECT_GE(five.a_dynamic, five.a_obs * 9 / 10);
+  EXPECT_EQ(five.b_kept, five.b_obs);  // the standing object keeps every feature
+}
