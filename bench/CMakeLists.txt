@@ -1,5 +1,13 @@
 # Google Benchmark micro-benchmarks: bench/*.cpp, one executable each.
 file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# Whole-pipeline timing mains (issues 4 and 5), plain main()s without the vision library.
+set(pipeline_bench_srcs ${CMAKE_CURRENT_SOURCE_DIR}/bench_rtk_ins.cpp ${CMAKE_CURRENT_SOURCE_DIR}/bench_simulate.cpp)
+list(REMOVE_ITEM bench_srcs ${pipeline_bench_srcs})
+foreach(src ${pipeline_bench_srcs})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE canyon::pipeline canyon::sim)
+endforeach()
 foreach(src ${bench_srcs})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})

@@ -20,20 +20,31 @@ struct BlockInfo {
 
 using Layout = std::map<double*, BlockInfo>;
 
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
 // Accumulates H and g of `residual_blocks` over the blocks in `layout`; blocks not in the layout
-// are treated as constants.
+// are treated as constants. The per-residual buffers are reused (no allocation per residual once
+// they have grown to the largest block).
 void accumulate(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& residual_blocks,
                 const Layout& layout, Eigen::MatrixXd& H, Eigen::VectorXd& g) {
+  std::vector<double*> params;
+  Eigen::VectorXd r;
+  std::vector<RowMatrix> jac;
+  std::vector<double*> jac_ptrs;
+  std::vector<Eigen::MatrixXd> tj;        // tangent-space Jacobians of the layout blocks
+  std::vector<const BlockInfo*> tb;       // and their layout entries
+  RowMatrix plus;
   for (auto rid : residual_blocks) {
-    std::vector<double*> params;
     problem.GetParameterBlocksForResidualBlock(rid, &params);
     const ceres::CostFunction* cost = problem.GetCostFunctionForResidualBlock(rid);
     const ceres::LossFunction* loss = problem.GetLossFunctionForResidualBlock(rid);
     const int nr = cost->num_residuals();
-    Eigen::VectorXd r(nr);
-    std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> jac(params.size());
-    std::vector<double*> jac_ptrs(params.size());
-    for (std::size_t i = 0; i < params.size(); ++i) {
+    const std::size_t np = params.size();
+    r.resize(nr);
+    if (jac.size() < np) jac.resize(np);
+    if (tj.size() < np) tj.resize(np);
+    jac_ptrs.resize(np);
+    for (std::size_t i = 0; i < np; ++i) {
       jac[i].resize(nr, cost->parameter_block_sizes()[i]);
       jac_ptrs[i] = jac[i].data();
     }
@@ -44,27 +55,31 @@ void accumulate(ceres::Problem& problem, const std::vector<ceres::ResidualBlockI
       loss->Evaluate(r.squaredNorm(), rho);
       const double s = std::sqrt(std::max(rho[1], 0.0));
       r *= s;
-      for (auto& j : jac) j *= s;
+      for (std::size_t i = 0; i < np; ++i) jac[i] *= s;
     }
-    // Tangent-space Jacobians of the blocks in the layout.
-    std::vector<std::pair<const BlockInfo*, Eigen::MatrixXd>> tj;
-    for (std::size_t i = 0; i < params.size(); ++i) {
+    tb.clear();
+    for (std::size_t i = 0; i < np; ++i) {
       auto it = layout.find(params[i]);
       if (it == layout.end()) continue;
       const BlockInfo& b = it->second;
-      Eigen::MatrixXd J;
+      Eigen::MatrixXd& J = tj[tb.size()];
       if (b.manifold) {
-        Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> plus(b.ambient, b.tangent);
+        plus.resize(b.ambient, b.tangent);
         b.manifold->PlusJacobian(params[i], plus.data());
-        J = jac[i] * plus;
+        J.noalias() = jac[i] * plus;
       } else {
         J = jac[i];
       }
-      tj.emplace_back(&b, std::move(J));
+      tb.push_back(&b);
     }
-    for (const auto& [bi, Ji] : tj) {
-      g.segment(bi->offset, bi->tangent) += Ji.transpose() * r;
-      for (const auto& [bj, Jj] : tj) H.block(bi->offset, bj->offset, bi->tangent, bj->tangent) += Ji.transpose() * Jj;
+    for (std::size_t a = 0; a < tb.size(); ++a) {
+      const BlockInfo* bi = tb[a];
+      const Eigen::MatrixXd& Ji = tj[a];
+      g.segment(bi->offset, bi->tangent).noalias() += Ji.transpose() * r;
+      for (std::size_t c = 0; c < tb.size(); ++c) {
+        const BlockInfo* bj = tb[c];
+        H.block(bi->offset, bj->offset, bi->tangent, bj->tangent).noalias() += Ji.transpose() * tj[c];
+      }
     }
   }
 }

@@ -121,6 +121,12 @@ void RtkEstimator::updateArcs(const gnss::SdEpoch& sd, double dt) {
 double RtkEstimator::solve(int max_iterations) {
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  // Eigen's simplicial Cholesky: the window (a few hundred parameters) is far too small for
+  // CHOLMOD's supernodal factorization, whose BLAS and OpenMP threads cost more than the
+  // factorization itself (docs/rtk_ins.md, "Speed").
+  so.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
   so.max_num_iterations = max_iterations;
   so.num_threads = 1;
   // The window starts at the last solution, so the problem is nearly linear: a large initial trust
