@@ -55,6 +55,25 @@ std::map<gnss::SatId, double> sppScreen(const SolveConfig& cfg, const gnss::SppS
   return out;
 }
 
+SolutionEpoch toSolution(const estimator::RtkEpochResult& r) {
+  SolutionEpoch e;
+  e.time = r.time;
+  e.quality = static_cast<Quality>(r.quality);
+  e.pos = r.pos;
+  e.pos_cov = r.pos_cov;
+  e.vel = r.vel;
+  e.has_velocity = true;
+  e.num_sats = r.num_sats;
+  e.age_s = r.age_s;
+  e.ratio = r.ratio;
+  e.num_fixed = r.num_fixed;
+  if (r.has_attitude) {
+    e.has_attitude = true;
+    e.q_enu_body = r.q_w_b;
+  }
+  return e;
+}
+
 RunStats runRtk(const SolveConfig& cfg, const GnssInputs& in, SolutionWriter& out) {
   const Eigen::Vector3d base_pos = basePosition(cfg, in);
   const estimator::RtkOptions ro = rtkOptionsFor(cfg);
@@ -80,16 +99,9 @@ RunStats runRtk(const SolveConfig& cfg, const GnssInputs& in, SolutionWriter& ou
                                  spp.has_velocity ? std::optional<Eigen::Vector3d>(spp.vel) : std::nullopt);
       st.rejected_obs += static_cast<std::size_t>(r.rejected);
       if (r.valid) {
+        e = toSolution(r);
         e.time = receptionTime(spp);
-        e.quality = static_cast<Quality>(r.quality);
-        e.pos = r.pos - antennaDeltaEcef(in.rover.header, r.pos);  // antenna -> marker
-        e.pos_cov = r.pos_cov;
-        e.vel = r.vel;
-        e.has_velocity = true;
-        e.num_sats = r.num_sats;
-        e.age_s = r.age_s;
-        e.ratio = r.ratio;
-        e.num_fixed = r.num_fixed;
+        e.pos -= antennaDeltaEcef(in.rover.header, r.pos);  // antenna -> marker
         e.gdop = spp.gdop;
       }
     }

@@ -23,6 +23,10 @@ estimator::RtkOptions rtkOptionsFor(const SolveConfig& cfg);
 /// Empty when cfg.rtk_spp_screen is off or the SPP failed.
 std::map<gnss::SatId, double> sppScreen(const SolveConfig& cfg, const gnss::SppSolution& spp);
 
+/// The solution record of an estimator epoch (time, quality, position, velocity, attitude when
+/// the window has one, satellites, age, ratio, fixed ambiguities).
+SolutionEpoch toSolution(const estimator::RtkEpochResult& r);
+
 RunStats runRtk(const SolveConfig& cfg, const GnssInputs& in, SolutionWriter& out);
 
 }  // namespace canyon::pipeline

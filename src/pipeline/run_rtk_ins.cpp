@@ -39,24 +39,6 @@ double nominalInterval(const std::vector<gnss::ObsEpoch>& epochs) {
   return d[d.size() / 2];
 }
 
-SolutionEpoch toSolution(const estimator::RtkEpochResult& r) {
-  SolutionEpoch e;
-  e.time = r.time;
-  e.quality = static_cast<Quality>(r.quality);
-  e.pos = r.pos;
-  e.pos_cov = r.pos_cov;
-  e.vel = r.vel;
-  e.has_velocity = true;
-  e.num_sats = r.num_sats;
-  e.age_s = r.age_s;
-  e.ratio = r.ratio;
-  e.num_fixed = r.num_fixed;
-  if (r.has_attitude) {
-    e.has_attitude = true;
-    e.q_enu_body = r.q_w_b;
-  }
-  return e;
-}
 
 }  // namespace
 
