@@ -12,6 +12,7 @@
 #include "sim/dataset_writer.h"
 #include "sim/world.h"
 #include "solution/readers.h"
+#include "temp_dir.h"
 
 using namespace canyon;
 using namespace canyon::sim;
@@ -19,21 +20,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A fresh folder under the system temp dir, removed again at the end of the test.
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name) : path(fs::temp_directory_path() / ("canyon_sim_" + name)) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  operator const fs::path&() const { return path; }
-  fs::path operator/(const std::string& s) const { return path / s; }
-  std::string string() const { return path.string(); }
-};
+using test::TempDir;
 
 // Radial-tangential projection written out again from calib.yaml's numbers.
 Eigen::Vector2d projectWithCalib(const CameraCalibration& c, const Eigen::Isometry3d& T_w_b, const Eigen::Vector3d& p_w) {

@@ -15,6 +15,7 @@
 #include "sim/simulate.h"
 #include "sim/world.h"
 #include "solution/readers.h"
+#include "temp_dir.h"
 
 using namespace canyon;
 using namespace canyon::sim;
@@ -22,21 +23,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A fresh folder under the system temp dir, removed again at the end of the test.
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name) : path(fs::temp_directory_path() / ("canyon_sim_" + name)) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  operator const fs::path&() const { return path; }
-  fs::path operator/(const std::string& s) const { return path / s; }
-  std::string string() const { return path.string(); }
-};
+using test::TempDir;
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
