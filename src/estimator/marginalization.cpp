@@ -4,98 +4,13 @@
 #include <map>
 #include <set>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
+#include "estimator/linearization.h"
 #include "imu/so3.h"
 
 namespace canyon::estimator {
-namespace {
-
-struct BlockInfo {
-  int offset = 0;  // in the tangent vector
-  int ambient = 0;
-  int tangent = 0;
-  const ceres::Manifold* manifold = nullptr;
-};
-
-using Layout = std::map<double*, BlockInfo>;
-
-using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
-// Accumulates H and g of `residual_blocks` over the blocks in `layout`; blocks not in the layout
-// are treated as constants. The per-residual buffers are reused (no allocation per residual once
-// they have grown to the largest block).
-void accumulate(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& residual_blocks,
-                const Layout& layout, Eigen::MatrixXd& H, Eigen::VectorXd& g) {
-  std::vector<double*> params;
-  Eigen::VectorXd r;
-  std::vector<RowMatrix> jac;
-  std::vector<double*> jac_ptrs;
-  std::vector<Eigen::MatrixXd> tj;        // tangent-space Jacobians of the layout blocks
-  std::vector<const BlockInfo*> tb;       // and their layout entries
-  RowMatrix plus;
-  for (auto rid : residual_blocks) {
-    problem.GetParameterBlocksForResidualBlock(rid, &params);
-    const ceres::CostFunction* cost = problem.GetCostFunctionForResidualBlock(rid);
-    const ceres::LossFunction* loss = problem.GetLossFunctionForResidualBlock(rid);
-    const int nr = cost->num_residuals();
-    const std::size_t np = params.size();
-    r.resize(nr);
-    if (jac.size() < np) jac.resize(np);
-    if (tj.size() < np) tj.resize(np);
-    jac_ptrs.resize(np);
-    for (std::size_t i = 0; i < np; ++i) {
-      jac[i].resize(nr, cost->parameter_block_sizes()[i]);
-      jac_ptrs[i] = jac[i].data();
-    }
-    if (!cost->Evaluate(params.data(), r.data(), jac_ptrs.data())) continue;  // skip a failed linearization
-    if (loss) {
-      // First-order robust correction: scale residual and Jacobian by sqrt(rho'(s)).
-      double rho[3];
-      loss->Evaluate(r.squaredNorm(), rho);
-      const double s = std::sqrt(std::max(rho[1], 0.0));
-      r *= s;
-      for (std::size_t i = 0; i < np; ++i) jac[i] *= s;
-    }
-    tb.clear();
-    for (std::size_t i = 0; i < np; ++i) {
-      auto it = layout.find(params[i]);
-      if (it == layout.end()) continue;
-      const BlockInfo& b = it->second;
-      Eigen::MatrixXd& J = tj[tb.size()];
-      if (b.manifold) {
-        plus.resize(b.ambient, b.tangent);
-        b.manifold->PlusJacobian(params[i], plus.data());
-        J.noalias() = jac[i] * plus;
-      } else {
-        J = jac[i];
-      }
-      tb.push_back(&b);
-    }
-    for (std::size_t a = 0; a < tb.size(); ++a) {
-      const BlockInfo* bi = tb[a];
-      const Eigen::MatrixXd& Ji = tj[a];
-      g.segment(bi->offset, bi->tangent).noalias() += Ji.transpose() * r;
-      for (std::size_t c = 0; c < tb.size(); ++c) {
-        const BlockInfo* bj = tb[c];
-        H.block(bi->offset, bj->offset, bi->tangent, bj->tangent).noalias() += Ji.transpose() * tj[c];
-      }
-    }
-  }
-}
-
-int addToLayout(ceres::Problem& problem, double* block, Layout& layout, int offset) {
-  BlockInfo b;
-  b.offset = offset;
-  b.ambient = problem.ParameterBlockSize(block);
-  b.tangent = problem.ParameterBlockTangentSize(block);
-  b.manifold = problem.GetManifold(block);
-  layout[block] = b;
-  return offset + b.tangent;
-}
-
-}  // namespace
-
 MarginalizationPrior::MarginalizationPrior(std::vector<Block> blocks, Eigen::MatrixXd J0, Eigen::VectorXd r0)
     : blocks_(std::move(blocks)), J0_(std::move(J0)), r0_(std::move(r0)) {
   for (const auto& b : blocks_) mutable_parameter_block_sizes()->push_back(b.ambient_size);
@@ -171,12 +86,12 @@ const MarginalizationPrior* marginalize(ceres::Problem& problem, const std::vect
           std::find(keep.begin(), keep.end(), p) == keep.end())
         keep.push_back(p);
   }
-  Layout layout;
-  int m = 0;
+  BlockLayout layout;
   for (double* p : drop)
-    if (!problem.IsParameterBlockConstant(p)) m = addToLayout(problem, p, layout, m);
-  int n = m;
-  for (double* p : keep) n = addToLayout(problem, p, layout, n);
+    if (!problem.IsParameterBlockConstant(p)) layout.add(problem, p);
+  const int m = layout.tangentSize();
+  for (double* p : keep) layout.add(problem, p);
+  const int n = layout.tangentSize();
   const int k = n - m;
 
   const MarginalizationPrior* prior = nullptr;
@@ -197,19 +112,24 @@ const MarginalizationPrior* marginalize(ceres::Problem& problem, const std::vect
       Hs -= Hkm * Hmm_inv * Hkm.transpose();
       gs -= Hkm * Hmm_inv * g.head(m);
     }
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (Hs + Hs.transpose()));
-    const double tol = eps * std::max(1.0, es.eigenvalues().cwiseAbs().maxCoeff());
+    // Square root of H* from its pivoted LDLT, H* = P^T L D L^T P (an order of magnitude cheaper
+    // than the eigendecomposition for the hundred-odd ambiguities of a window):
+    //     J0 = D^(1/2) L^T P,   r0 = D^(-1/2) L^-1 P g*,   so J0^T J0 = H*, J0^T r0 = g*.
+    // Pivots at or below tol (relative to the largest) are unobservable directions: zero rows.
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(0.5 * (Hs + Hs.transpose()));
+    const Eigen::VectorXd d = ldlt.vectorD();
+    const double tol = eps * std::max(1.0, d.cwiseAbs().maxCoeff());
     Eigen::VectorXd s(k), s_inv(k);
     for (int i = 0; i < k; ++i) {
-      const double l = es.eigenvalues()(i);
-      s(i) = l > tol ? std::sqrt(l) : 0.0;
-      s_inv(i) = l > tol ? 1.0 / std::sqrt(l) : 0.0;
+      s(i) = d(i) > tol ? std::sqrt(d(i)) : 0.0;
+      s_inv(i) = d(i) > tol ? 1.0 / std::sqrt(d(i)) : 0.0;
     }
-    const Eigen::MatrixXd J0 = s.asDiagonal() * es.eigenvectors().transpose();
-    const Eigen::VectorXd r0 = s_inv.asDiagonal() * es.eigenvectors().transpose() * gs;
+    const Eigen::MatrixXd PtL = ldlt.transpositionsP().transpose() * Eigen::MatrixXd(ldlt.matrixL());
+    const Eigen::MatrixXd J0 = s.asDiagonal() * PtL.transpose();
+    const Eigen::VectorXd r0 = s_inv.asDiagonal() * ldlt.matrixL().solve(ldlt.transpositionsP() * gs);
     std::vector<MarginalizationPrior::Block> blocks;
     for (double* p : keep) {
-      const BlockInfo& b = layout[p];
+      const BlockLayout::Block& b = *layout.find(p);
       blocks.push_back({p, b.ambient, b.tangent, b.manifold, Eigen::Map<const Eigen::VectorXd>(p, b.ambient)});
     }
     auto* cost = new MarginalizationPrior(std::move(blocks), J0, r0);
@@ -222,9 +142,9 @@ const MarginalizationPrior* marginalize(ceres::Problem& problem, const std::vect
 }
 
 Eigen::MatrixXd informationMatrix(ceres::Problem& problem, const std::vector<double*>& blocks) {
-  Layout layout;
-  int n = 0;
-  for (double* p : blocks) n = addToLayout(problem, p, layout, n);
+  BlockLayout layout;
+  for (double* p : blocks) layout.add(problem, p);
+  const int n = layout.tangentSize();
   std::set<ceres::ResidualBlockId> rset;
   for (double* p : blocks) {
     std::vector<ceres::ResidualBlockId> rs;

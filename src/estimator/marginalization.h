@@ -7,7 +7,7 @@
 // and eliminate x_m by the Schur complement
 //     H* = H_kk - H_km H_mm^-1 H_mk,   g* = g_k - H_km H_mm^-1 g_m.
 // The result is a Gaussian prior on x_k, written as a residual so that it enters the next solves:
-//     r(x_k) = r0 + J0 (x_k [-] x_k0),   J0 = S^(1/2) U^T,   r0 = S^(-1/2) U^T g*,   H* = U S U^T,
+//     r(x_k) = r0 + J0 (x_k [-] x_k0),   J0 = D^(1/2) L^T P,   r0 = D^(-1/2) L^-1 P g*,   H* = P^T L D L^T P,
 // where [-] is the manifold Minus at the linearization point x_k0 (first-estimate Jacobians: J0
 // stays fixed, as in sliding-window filters, which keeps the prior consistent).
 // Jacobians are taken in the tangent space of each block (Manifold::PlusJacobian); the prior's

@@ -119,6 +119,14 @@ void RtkEstimator::updateArcs(const gnss::SdEpoch& sd, double dt) {
 }
 
 double RtkEstimator::solve(int max_iterations) {
+  if (opt_.solver != "ceres") {
+    DenseSolverOptions o;
+    o.max_iterations = max_iterations;
+    const DenseSolverSummary sum = dense_.solve(window_.problem(), window_.variableBlocks(), o);
+    information_fresh_ = true;
+    return sum.final_cost;
+  }
+  information_fresh_ = false;
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   // Eigen's simplicial Cholesky: the window (a few hundred parameters) is far too small for
@@ -161,6 +169,7 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
   const GpsTime ts = state_time.value_or(rover.time);
   RtkEpochResult out;
   out.time = ts;
+  information_fresh_ = false;
   out.age_s = age_s;
   EpochState* prev = window_.latest();
   double dt = prev ? ts - prev->time : 0.0;

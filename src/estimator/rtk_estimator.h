@@ -18,6 +18,7 @@
 
 #include "estimator/gnss_window.h"
 #include "estimator/inertial_model.h"
+#include "estimator/window_solver.h"
 #include "gnss/cycle_slip.h"
 #include "gnss/ephemeris.h"
 #include "gnss/observation.h"
@@ -49,6 +50,9 @@ struct RtkOptions {
   double validation_sigma = 4.0;     ///< fixed phase residual bound, sigma
   int max_validation_rounds = 3;     ///< a refused fix loses its worst ambiguity and retries
   bool wide_lane_first = false;      ///< try wide lane first, then all; default: all, then wide lane
+  /// Window solver: "dense" (estimator/window_solver.h, default) or "ceres" (ceres::Solve with
+  /// sparse normal Cholesky); both minimize the same factors.
+  std::string solver = "dense";
   gnss::StochasticOptions stochastic;
   gnss::SdOptions sd;
 };
@@ -133,6 +137,8 @@ class RtkEstimator {
   Eigen::Matrix3d R_enu_ecef_;
   GnssWindow window_;
   std::unique_ptr<InertialModel> ins_;
+  DenseWindowSolver dense_;
+  bool information_fresh_ = false;  ///< dense_.information() is at the window's current state
   gnss::CmpTracker cmp_;
   std::map<std::pair<gnss::SatId, char>, ArcState> arcs_;
   gnss::CycleSlipDetector rover_slips_, base_slips_;

@@ -158,23 +158,27 @@ class WindowFixer {
 void RtkEstimator::resolve(RtkEpochResult& out, const std::vector<PhaseGroupRef>& groups) {
   // Covariance of the window: H^-1 over every variable block, in tangent coordinates (an
   // attitude block of an inertial state has 3 tangent coordinates for its 4 ambient ones).
+  // The dense solver's last linearization is that matrix; after ceres::Solve it is built here.
   const std::vector<double*> blocks = window_.variableBlocks();
-  std::map<const double*, int> offset;
-  int n = 0;
-  for (double* b : blocks) {
-    offset[b] = n;
-    n += window_.problem().ParameterBlockTangentSize(b);
+  BlockLayout own;
+  Eigen::MatrixXd H_own;
+  if (!information_fresh_) {
+    for (double* b : blocks) own.add(window_.problem(), b);
+    H_own = informationMatrix(window_.problem(), blocks);
   }
-  const Eigen::MatrixXd H = informationMatrix(window_.problem(), blocks);
+  const BlockLayout& layout = information_fresh_ ? dense_.layout() : own;
+  const Eigen::MatrixXd& H = information_fresh_ ? dense_.information() : H_own;
+  const int n = layout.tangentSize();
+  auto offset = [&layout](const double* b) { return layout.find(b)->offset; };
   Eigen::LDLT<Eigen::MatrixXd> ldlt(H);
   if (ldlt.info() != Eigen::Success) return;
   EpochState& s = *window_.latest();
-  const int ip = offset[s.p];
+  const int ip = offset(s.p);
 
   std::vector<Dd> dds;
   for (const auto& g : groups) {
     if (!g.factor || !g.fixable) continue;
-    for (std::size_t k = 1; k < g.ambs.size(); ++k) dds.push_back({offset[g.ambs[k]->value], offset[g.ambs[0]->value], &g, k});
+    for (std::size_t k = 1; k < g.ambs.size(); ++k) dds.push_back({offset(g.ambs[k]->value), offset(g.ambs[0]->value), &g, k});
   }
   const int m = static_cast<int>(dds.size());
   if (m < opt_.min_fixed) return;

@@ -22,6 +22,7 @@ void RtkEstimator::enableInertial(const InertialOptions& opt, const imu::ImuSamp
 }
 
 void RtkEstimator::resetWindow() {
+  information_fresh_ = false;
   window_.reset();
   arcs_.clear();
   last_gf_.clear();

@@ -67,6 +67,7 @@ void SolveConfig::bind(config::Registry& r) {
   r.add("spp.filter_reset_sigma_m", spp_filter.reset_sigma_m, "m", "restart when the filter sigma exceeds this");
   r.add("rtk.spp_screen", rtk_spp_screen, "use the robust SPP's exclusions and weights to screen DD satellites");
   r.add("rtk.window_epochs", rtk.window_epochs, "", "epochs in the sliding window");
+  r.add("rtk.solver", rtk.solver, "window solver: dense Levenberg-Marquardt or ceres::Solve", {"dense", "ceres"});
   r.add("rtk.q_horizontal", rtk.q_horizontal, "m^2/s^3", "white-acceleration density, horizontal");
   r.add("rtk.q_vertical", rtk.q_vertical, "m^2/s^3", "white-acceleration density, vertical");
   r.add("rtk.clock_drift_sigma", rtk.clock_drift_sigma, "m/s/sqrt(s)", "receiver clock-drift random walk");

@@ -95,6 +95,30 @@ TEST(RtkRealData, SeptentrioStaticFixesAndStaysWithinACentimetre) {
   EXPECT_LT(f.max_err, 0.03);
 }
 
+// The dense window solver (default) and ceres::Solve minimize the same factors: the same epochs
+// fix, at the same positions to well under a millimetre.
+TEST(RtkRealData, DenseAndCeresSolversAgree) {
+  auto s = septentrio();
+  if (!s) GTEST_SKIP() << "skipped: data not found";
+  Diagnostics diag;
+  const pipeline::GnssInputs in = pipeline::loadGnssInputs(s->cfg, diag);
+  Collect dense, ceres;
+  ASSERT_EQ(s->cfg.rtk.solver, "dense");
+  pipeline::runRtk(s->cfg, in, dense);
+  s->cfg.rtk.solver = "ceres";
+  pipeline::runRtk(s->cfg, in, ceres);
+  ASSERT_EQ(dense.epochs.size(), ceres.epochs.size());
+  int same_quality = 0;
+  double max_diff = 0.0;
+  for (std::size_t i = 0; i < dense.epochs.size(); ++i) {
+    if (dense.epochs[i].quality != ceres.epochs[i].quality) continue;
+    ++same_quality;
+    max_diff = std::max(max_diff, (dense.epochs[i].pos - ceres.epochs[i].pos).norm());
+  }
+  EXPECT_GE(same_quality, static_cast<int>(0.99 * static_cast<double>(dense.epochs.size())));
+  EXPECT_LT(max_diff, 1e-3);
+}
+
 TEST(RtkRealData, UnflaggedCycleSlipStartsANewArcAndTheFixStaysRight) {
   auto s = septentrio();
   if (!s) GTEST_SKIP() << "skipped: data not found";

@@ -1,0 +1,135 @@
+#include "estimator/linearization.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace canyon::estimator {
+namespace {
+
+using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using RowMap = Eigen::Map<RowMajor>;
+
+// The robust weight rho'(s) of a residual with squared norm s, and the cost term rho(s).
+double robust(const ceres::LossFunction* loss, double s, double* weight) {
+  if (!loss) {
+    *weight = 1.0;
+    return s;
+  }
+  double rho[3];
+  loss->Evaluate(s, rho);
+  *weight = std::max(rho[1], 0.0);
+  return rho[0];
+}
+
+}  // namespace
+
+int BlockLayout::add(const ceres::Problem& problem, double* block) {
+  if (const Block* b = find(block)) return b->offset;
+  Block b;
+  b.offset = size_;
+  b.ambient = problem.ParameterBlockSize(block);
+  b.tangent = problem.ParameterBlockTangentSize(block);
+  b.manifold = problem.GetManifold(block);
+  map_.emplace(block, b);
+  order_.push_back(block);
+  size_ += b.tangent;
+  return b.offset;
+}
+
+const BlockLayout::Block* BlockLayout::find(const double* block) const {
+  const auto it = map_.find(block);
+  return it == map_.end() ? nullptr : &it->second;
+}
+
+double accumulate(const ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& residual_blocks,
+                  const BlockLayout& layout, Eigen::MatrixXd& H, Eigen::VectorXd& g) {
+  // Scratch reused across residual blocks: no allocation once it has grown to the largest block.
+  std::vector<double*> params;
+  std::vector<double> r, ambient, tangent, plus;
+  std::vector<double*> jac_ptrs;
+  struct Run {
+    int offset;  // in the layout
+    int col;     // in the residual's tangent Jacobian
+    int size;
+  };
+  std::vector<Run> runs;
+  Eigen::MatrixXd G;
+  Eigen::VectorXd gt;
+  double cost = 0.0;
+  for (auto rid : residual_blocks) {
+    problem.GetParameterBlocksForResidualBlock(rid, &params);
+    const ceres::CostFunction* f = problem.GetCostFunctionForResidualBlock(rid);
+    const int nr = f->num_residuals();
+    const std::size_t np = params.size();
+    const std::vector<int32_t>& sizes = f->parameter_block_sizes();
+    std::size_t total = 0;
+    for (std::size_t i = 0; i < np; ++i) total += static_cast<std::size_t>(nr * sizes[i]);
+    r.resize(static_cast<std::size_t>(nr));
+    ambient.resize(total);
+    jac_ptrs.resize(np);
+    for (std::size_t i = 0, at = 0; i < np; at += static_cast<std::size_t>(nr * sizes[i]), ++i)
+      jac_ptrs[i] = ambient.data() + at;
+    if (!f->Evaluate(params.data(), r.data(), jac_ptrs.data())) continue;  // skip a failed linearization
+    Eigen::Map<Eigen::VectorXd> res(r.data(), nr);
+    double w = 1.0;
+    cost += 0.5 * robust(problem.GetLossFunctionForResidualBlock(rid), res.squaredNorm(), &w);
+    const double sw = std::sqrt(w);
+
+    // The tangent-space Jacobian of the blocks in the layout, [J_a J_b ...] scaled by sqrt(w),
+    // as one dense nr x T matrix; consecutive blocks that are also consecutive in the layout form
+    // one run, so that the products below go to H in a few large pieces.
+    runs.clear();
+    int T = 0;
+    for (std::size_t i = 0; i < np; ++i)
+      if (const BlockLayout::Block* b = layout.find(params[i])) {
+        if (!runs.empty() && runs.back().offset + runs.back().size == b->offset && runs.back().col + runs.back().size == T)
+          runs.back().size += b->tangent;
+        else
+          runs.push_back({b->offset, T, b->tangent});
+        T += b->tangent;
+      }
+    if (T == 0) continue;
+    tangent.resize(static_cast<std::size_t>(nr * T));
+    RowMap Jt(tangent.data(), nr, T);
+    for (std::size_t i = 0, col = 0; i < np; ++i) {
+      const BlockLayout::Block* b = layout.find(params[i]);
+      if (!b) continue;
+      RowMap Ja(jac_ptrs[i], nr, b->ambient);
+      if (b->manifold) {
+        plus.resize(static_cast<std::size_t>(b->ambient * b->tangent));
+        b->manifold->PlusJacobian(params[i], plus.data());
+        Jt.middleCols(static_cast<Eigen::Index>(col), b->tangent).noalias() = sw * (Ja * RowMap(plus.data(), b->ambient, b->tangent));
+      } else {
+        Jt.middleCols(static_cast<Eigen::Index>(col), b->tangent) = sw * Ja;
+      }
+      col += static_cast<std::size_t>(b->tangent);
+    }
+    G.resize(T, T);
+    G.noalias() = Jt.transpose() * Jt;
+    gt.noalias() = sw * (Jt.transpose() * res);
+    for (const Run& a : runs) {
+      g.segment(a.offset, a.size) += gt.segment(a.col, a.size);
+      for (const Run& c : runs) H.block(a.offset, c.offset, a.size, c.size) += G.block(a.col, c.col, a.size, c.size);
+    }
+  }
+  return cost;
+}
+
+double evaluateCost(const ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& residual_blocks) {
+  std::vector<double*> params;
+  std::vector<double> r;
+  double cost = 0.0;
+  for (auto rid : residual_blocks) {
+    problem.GetParameterBlocksForResidualBlock(rid, &params);
+    const ceres::CostFunction* f = problem.GetCostFunctionForResidualBlock(rid);
+    r.resize(static_cast<std::size_t>(f->num_residuals()));
+    if (!f->Evaluate(params.data(), r.data(), nullptr)) return std::numeric_limits<double>::infinity();
+    double w = 1.0;
+    cost += 0.5 * robust(problem.GetLossFunctionForResidualBlock(rid),
+                         Eigen::Map<Eigen::VectorXd>(r.data(), f->num_residuals()).squaredNorm(), &w);
+  }
+  return cost;
+}
+
+}  // namespace canyon::estimator

@@ -1,0 +1,48 @@
+#pragma once
+// Dense linearization of residual blocks of a ceres::Problem, shared by the window solver, the
+// covariance of ambiguity resolution and marginalization.
+//
+// For residual blocks r_i(x) with robust loss rho_i, at the current parameter values:
+//     H = sum_i w_i J_i^T J_i,   g = sum_i w_i J_i^T r_i,   cost = 1/2 sum_i rho_i(|r_i|^2)
+// with J_i = dr_i/dx in the tangent space of each block (ambient Jacobian times
+// Manifold::PlusJacobian) and w_i = rho_i'(|r_i|^2), the first-order robust correction (iteratively
+// reweighted least squares; w = 1 without a loss). Blocks outside the layout are held constant.
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/Core>
+#include <ceres/ceres.h>
+
+namespace canyon::estimator {
+
+/// Where each parameter block sits in the tangent vector x = [dx_0; dx_1; ...].
+class BlockLayout {
+ public:
+  struct Block {
+    int offset = 0;  ///< in the tangent vector
+    int ambient = 0;
+    int tangent = 0;
+    const ceres::Manifold* manifold = nullptr;  ///< nullptr: Euclidean
+  };
+
+  /// Appends a block (ignored if already present); returns its offset.
+  int add(const ceres::Problem& problem, double* block);
+  const Block* find(const double* block) const;
+  int tangentSize() const { return size_; }
+  const std::vector<double*>& blocks() const { return order_; }
+
+ private:
+  std::unordered_map<const double*, Block> map_;
+  std::vector<double*> order_;
+  int size_ = 0;
+};
+
+/// Adds the residual blocks' H and g (sized to the layout) and returns their cost. A residual block
+/// whose evaluation fails is skipped.
+double accumulate(const ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& residual_blocks,
+                  const BlockLayout& layout, Eigen::MatrixXd& H, Eigen::VectorXd& g);
+
+/// Cost 1/2 sum rho(|r|^2) of the residual blocks; +inf if one fails to evaluate.
+double evaluateCost(const ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& residual_blocks);
+
+}  // namespace canyon::estimator

@@ -1,0 +1,107 @@
+#include "estimator/window_solver.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Cholesky>
+
+namespace canyon::estimator {
+namespace {
+
+// x <- x [+] dx for every block of the layout; returns false if a manifold refuses the step.
+bool applyStep(const BlockLayout& layout, const Eigen::VectorXd& dx, std::vector<double>& scratch) {
+  for (double* p : layout.blocks()) {
+    const BlockLayout::Block& b = *layout.find(p);
+    if (b.manifold) {
+      scratch.resize(static_cast<std::size_t>(b.ambient));
+      if (!b.manifold->Plus(p, dx.data() + b.offset, scratch.data())) return false;
+      std::copy(scratch.begin(), scratch.end(), p);
+    } else {
+      for (int i = 0; i < b.ambient; ++i) p[i] += dx(b.offset + i);
+    }
+  }
+  return true;
+}
+
+void save(const BlockLayout& layout, std::vector<double>& x) {
+  x.clear();
+  for (double* p : layout.blocks()) x.insert(x.end(), p, p + layout.find(p)->ambient);
+}
+
+void restore(const BlockLayout& layout, const std::vector<double>& x) {
+  std::size_t at = 0;
+  for (double* p : layout.blocks()) {
+    const int n = layout.find(p)->ambient;
+    std::copy(x.begin() + static_cast<std::ptrdiff_t>(at), x.begin() + static_cast<std::ptrdiff_t>(at) + n, p);
+    at += static_cast<std::size_t>(n);
+  }
+}
+
+}  // namespace
+
+DenseSolverSummary DenseWindowSolver::solve(ceres::Problem& problem, const std::vector<double*>& order,
+                                            const DenseSolverOptions& opt) {
+  DenseSolverSummary sum;
+  layout_ = BlockLayout();
+  for (double* p : order)
+    if (!problem.IsParameterBlockConstant(p)) layout_.add(problem, p);
+  std::vector<double*> all;
+  problem.GetParameterBlocks(&all);
+  for (double* p : all)
+    if (!problem.IsParameterBlockConstant(p)) layout_.add(problem, p);
+  std::vector<ceres::ResidualBlockId> residuals;
+  problem.GetResidualBlocks(&residuals);
+  const int n = layout_.tangentSize();
+
+  auto linearize = [&] {
+    H_.setZero(n, n);
+    g_.setZero(n);
+    return accumulate(problem, residuals, layout_, H_, g_);
+  };
+  double cost = linearize();
+  sum.initial_cost = sum.final_cost = cost;
+  if (n == 0 || !std::isfinite(cost)) return sum;
+
+  double lambda = opt.initial_lambda;
+  std::vector<double> x_saved, scratch;
+  Eigen::MatrixXd A;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt;
+  for (int it = 0; it < opt.max_iterations; ++it) {
+    A = H_;
+    A.diagonal() += lambda * H_.diagonal().cwiseMax(1e-6).cwiseMin(1e32);
+    ldlt.compute(A);
+    const Eigen::VectorXd dx = -ldlt.solve(g_);
+    ++sum.iterations;
+    if (!dx.allFinite()) {
+      lambda *= 10.0;
+      continue;
+    }
+    save(layout_, x_saved);
+    const Eigen::Map<const Eigen::VectorXd> x(x_saved.data(), static_cast<Eigen::Index>(x_saved.size()));
+    const bool small_step = dx.norm() <= opt.parameter_tolerance * (x.norm() + opt.parameter_tolerance);
+    const double new_cost = applyStep(layout_, dx, scratch) ? evaluateCost(problem, residuals) : HUGE_VAL;
+    if (!(new_cost <= cost)) {  // also NaN
+      restore(layout_, x_saved);
+      if (small_step) {
+        sum.converged = true;
+        break;
+      }
+      lambda *= 10.0;
+      if (lambda > 1e16) break;
+      continue;
+    }
+    const double decrease = (cost - new_cost) / std::max(cost, 1e-300);
+    cost = new_cost;
+    lambda = std::max(lambda / 10.0, 1e-12);
+    // A converged step is tiny: the linearization before it stands for the solution.
+    if (decrease < opt.function_tolerance || small_step) {
+      sum.converged = true;
+      break;
+    }
+    cost = linearize();
+  }
+  sum.final_cost = cost;
+  return sum;
+}
+
+}  // namespace canyon::estimator

@@ -1,0 +1,58 @@
+#pragma once
+// Levenberg-Marquardt on a ceres::Problem with a dense normal matrix, for the sliding window.
+//
+// The window is small (a few hundred tangent coordinates) but its marginalization prior and its
+// DD phase factors couple every ambiguity with every other, so its normal matrix is dense. Ceres'
+// sparse normal Cholesky rebuilds the symbolic structure of J^T J on every Solve and factors a
+// dense matrix coefficient by coefficient; on the Septentrio set that is 80 % of its 5 ms per
+// solve. Here each iteration is one dense linearization (estimator/linearization.h) and one dense
+// LDLT of the damped system
+//     (H + lambda D) dx = -g,   D = diag(H) clamped to [1e-6, 1e32] (as Ceres' LM),
+// followed by x <- x [+] dx on each block's manifold; a step that does not lower the cost is
+// undone and lambda grows tenfold, an accepted one shrinks it. It stops when the relative cost
+// decrease falls below function_tolerance or |dx| below parameter_tolerance (|x| + tolerance).
+// The factors, losses and manifolds are the problem's own, so `rtk.solver=ceres` runs the same
+// window through ceres::Solve for comparison (tests/estimator/test_window_solver.cpp).
+//
+// The normal matrix of the final linearization is kept: it is the information matrix that
+// ambiguity resolution needs, so the window is not linearized a second time for it.
+#include <vector>
+
+#include <Eigen/Core>
+#include <ceres/ceres.h>
+
+#include "estimator/linearization.h"
+
+namespace canyon::estimator {
+
+struct DenseSolverOptions {
+  int max_iterations = 10;
+  double initial_lambda = 1e-8;  ///< Ceres' initial trust region radius 1e8, inverted
+  double function_tolerance = 1e-8;
+  double parameter_tolerance = 1e-8;
+};
+
+struct DenseSolverSummary {
+  double initial_cost = 0.0;
+  double final_cost = 0.0;
+  int iterations = 0;       ///< linear solves
+  bool converged = false;   ///< stopped by a tolerance, not by max_iterations or a failure
+};
+
+class DenseWindowSolver {
+ public:
+  /// Solves for every non-constant parameter block of `problem`; `order` lists blocks to place
+  /// first in the layout (e.g. the window's states and ambiguities), the rest follow.
+  DenseSolverSummary solve(ceres::Problem& problem, const std::vector<double*>& order, const DenseSolverOptions& opt);
+
+  /// H = J^T J at the last linearization of the last solve, in the layout's tangent coordinates.
+  const Eigen::MatrixXd& information() const { return H_; }
+  const BlockLayout& layout() const { return layout_; }
+
+ private:
+  BlockLayout layout_;
+  Eigen::MatrixXd H_;
+  Eigen::VectorXd g_;
+};
+
+}  // namespace canyon::estimator
