@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <unordered_set>
 
 namespace canyon::estimator {
 namespace {
@@ -40,6 +41,21 @@ int BlockLayout::add(const ceres::Problem& problem, double* block) {
 const BlockLayout::Block* BlockLayout::find(const double* block) const {
   const auto it = map_.find(block);
   return it == map_.end() ? nullptr : &it->second;
+}
+
+std::vector<ceres::ResidualBlockId> residualBlocksTouching(const ceres::Problem& problem,
+                                                           const std::vector<double*>& blocks) {
+  std::unordered_set<ceres::ResidualBlockId> touching;
+  std::vector<ceres::ResidualBlockId> rs;
+  for (double* p : blocks) {
+    problem.GetResidualBlocksForParameterBlock(p, &rs);
+    touching.insert(rs.begin(), rs.end());
+  }
+  std::vector<ceres::ResidualBlockId> all, out;
+  problem.GetResidualBlocks(&all);
+  for (auto id : all)
+    if (touching.count(id)) out.push_back(id);
+  return out;
 }
 
 double accumulate(const ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& residual_blocks,

@@ -37,6 +37,12 @@ class BlockLayout {
   int size_ = 0;
 };
 
+/// The residual blocks that touch any of `blocks`, each once, in the problem's own order. Not in
+/// pointer order: heap addresses differ from run to run, and so would the floating-point sums
+/// (and, in a street canyon, every decision that follows from them).
+std::vector<ceres::ResidualBlockId> residualBlocksTouching(const ceres::Problem& problem,
+                                                           const std::vector<double*>& blocks);
+
 /// Adds the residual blocks' H and g (sized to the layout) and returns their cost. A residual block
 /// whose evaluation fails is skipped.
 double accumulate(const ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& residual_blocks,

@@ -69,13 +69,7 @@ bool MarginalizationPrior::Evaluate(double const* const* parameters, double* res
 
 const MarginalizationPrior* marginalize(ceres::Problem& problem, const std::vector<double*>& drop, double eps) {
   const std::set<double*> drop_set(drop.begin(), drop.end());
-  std::set<ceres::ResidualBlockId> rset;
-  for (double* p : drop) {
-    std::vector<ceres::ResidualBlockId> rs;
-    problem.GetResidualBlocksForParameterBlock(p, &rs);
-    rset.insert(rs.begin(), rs.end());
-  }
-  std::vector<ceres::ResidualBlockId> residuals(rset.begin(), rset.end());
+  const std::vector<ceres::ResidualBlockId> residuals = residualBlocksTouching(problem, drop);
   // Kept blocks: variable blocks connected to the dropped ones, in a stable order.
   std::vector<double*> keep;
   for (auto rid : residuals) {
@@ -145,15 +139,9 @@ Eigen::MatrixXd informationMatrix(ceres::Problem& problem, const std::vector<dou
   BlockLayout layout;
   for (double* p : blocks) layout.add(problem, p);
   const int n = layout.tangentSize();
-  std::set<ceres::ResidualBlockId> rset;
-  for (double* p : blocks) {
-    std::vector<ceres::ResidualBlockId> rs;
-    problem.GetResidualBlocksForParameterBlock(p, &rs);
-    rset.insert(rs.begin(), rs.end());
-  }
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
   Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
-  accumulate(problem, std::vector<ceres::ResidualBlockId>(rset.begin(), rset.end()), layout, H, g);
+  accumulate(problem, residualBlocksTouching(problem, blocks), layout, H, g);
   return H;
 }
 

@@ -171,6 +171,31 @@ TEST(Cli, SimulateWritesADatasetFolder) {
   fs::remove_all(dir);
 }
 
+// Two processes on the same input write the same bytes. In a street canyon every outlier and fix
+// decision amplifies the last bit of a sum, so any order taken from heap addresses (which differ
+// from run to run) shows up here.
+TEST(Cli, SolveIsRepeatableAcrossProcesses) {
+  const fs::path dir = tmpDir() / "repeatable";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "uc.yaml") << "base: urban-canyon\ncamera:\n  rate_hz: 0.1\n";
+  const CliRun sim = run("simulate --scenario " + (dir / "uc.yaml").string() + " --duration 25 --out " + (dir / "d").string());
+  ASSERT_EQ(sim.rc, 0) << sim.out;
+  for (const char* mode : {"rtk", "rtk-ins"}) {
+    std::string bytes[2];
+    for (int i = 0; i < 2; ++i) {
+      const fs::path out = dir / (std::string(mode) + std::to_string(i) + ".pos");
+      const CliRun r = run(std::string("solve --mode ") + mode + " --dataset " + (dir / "d").string() + " --out " + out.string());
+      ASSERT_EQ(r.rc, 0) << r.out;
+      std::ifstream f(out);
+      bytes[i].assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+    }
+    EXPECT_GT(bytes[0].size(), 1000u) << mode;
+    EXPECT_EQ(bytes[0], bytes[1]) << mode;
+  }
+  fs::remove_all(dir);
+}
+
 TEST(Cli, SimulateErrors) {
   const fs::path dir = tmpDir();
   EXPECT_EQ(run("simulate --scenario no-such-scenario --out " + (dir / "x").string()).rc, 2);
