@@ -105,11 +105,11 @@ Eigen::Vector3d InertialModel::gyroRate(const EpochState& s) const {
   return x.back().gyro_b - Eigen::Map<const Eigen::Vector3d>(s.b);
 }
 
-void InertialModel::observeStatic(GpsTime t, const Eigen::Vector3d& pos_e) {
+std::optional<imu::StaticAlignment> InertialModel::stationaryAlignment(GpsTime t, const Eigen::Vector3d& pos_e) const {
   auto byStamp = [](const imu::ImuSample& x, int64_t ts) { return x.stamp_ns < ts; };
   const auto lo = std::lower_bound(samples_.begin(), samples_.end(), t.ns - 1'000'000'000, byStamp);
   const auto hi = std::lower_bound(lo, samples_.end(), t.ns + 1, byStamp);
-  if (hi - lo < 20 || lo == samples_.begin()) return;
+  if (hi - lo < 20 || lo == samples_.begin()) return std::nullopt;
   imu::AlignmentOptions ao;
   ao.latitude = ecefToGeodetic(pos_e).lat;
   const auto a = imu::alignStatic(samples_, static_cast<std::size_t>(lo - samples_.begin()),
@@ -117,8 +117,17 @@ void InertialModel::observeStatic(GpsTime t, const Eigen::Vector3d& pos_e) {
   const imu::StationarityOptions so;
   if (!a || a->gyro_std.maxCoeff() > so.gyro_std_max || a->accel_std.maxCoeff() > so.accel_std_max ||
       a->mean_gyro.norm() > so.gyro_mean_max || std::abs(a->accel_norm - so.gravity) > so.gravity_tolerance)
-    return;
-  static_gyro_bias_ = a->gyro_bias;
+    return std::nullopt;
+  return a;
+}
+
+void InertialModel::observeStatic(GpsTime t, const Eigen::Vector3d& pos_e) {
+  if (const auto a = stationaryAlignment(t, pos_e)) static_gyro_bias_ = a->gyro_bias;
+}
+
+bool InertialModel::zeroVelocity(const EpochState& s) const {
+  if (!opt_.zupt || Eigen::Map<const Eigen::Vector3d>(s.v).norm() > opt_.zupt_max_speed_mps) return false;
+  return stationaryAlignment(s.time, Eigen::Map<const Eigen::Vector3d>(s.p)).has_value();
 }
 
 std::optional<InertialInit> InertialModel::initInMotion(GpsTime t, const Eigen::Vector3d& v_e,

@@ -33,6 +33,7 @@
 #include "imu/earth_model.h"
 #include "imu/imu_sample.h"
 #include "imu/mechanization.h"
+#include "imu/static_alignment.h"
 
 namespace canyon::estimator {
 
@@ -47,6 +48,9 @@ struct InertialOptions {
   double init_accel_bias_sigma = 0.2;  ///< m/s^2
   double max_accel_bias = 1.0;         ///< m/s^2: larger estimates mean divergence (reset)
   double max_gyro_bias = 0.05;         ///< rad/s
+  bool zupt = true;                    ///< zero-velocity updates when the IMU is stationary
+  double zupt_sigma_mps = 0.02;        ///< sigma of the zero-velocity factor
+  double zupt_max_speed_mps = 0.5;     ///< no zero-velocity update above this predicted speed
 };
 
 /// What the first inertial state starts from.
@@ -84,6 +88,10 @@ class InertialModel {
 
   /// Static alignment if the second of IMU data before t is stationary (kept for initInMotion).
   void observeStatic(GpsTime t, const Eigen::Vector3d& pos_e);
+  /// Zero-velocity update for state s: the second of IMU data before it is stationary and its
+  /// (predicted) speed is below zupt_max_speed_mps. The speed test keeps a smooth cruise, which a
+  /// noise-level IMU cannot tell from standing still, out.
+  bool zeroVelocity(const EpochState& s) const;
   /// In-motion alignment at t from the GNSS velocity v_e (and the previous one, dt before, if
   /// known, for the acceleration); nullopt while slower than init_speed_mps or without IMU data.
   std::optional<InertialInit> initInMotion(GpsTime t, const Eigen::Vector3d& v_e,
@@ -99,6 +107,8 @@ class InertialModel {
   const imu::ImuSamples& samples_;
   std::unique_ptr<imu::LocalLevelFrame> frame_;
   std::optional<Eigen::Vector3d> static_gyro_bias_;
+  /// The static alignment of the second of IMU data before t, if that second is stationary.
+  std::optional<imu::StaticAlignment> stationaryAlignment(GpsTime t, const Eigen::Vector3d& pos_e) const;
 };
 
 }  // namespace canyon::estimator

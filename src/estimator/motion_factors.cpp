@@ -63,4 +63,13 @@ bool DopplerFactor::Evaluate(double const* const* x, double* residuals, double**
   return true;
 }
 
+bool ZeroVelocityFactor::Evaluate(double const* const* x, double* r, double** j) const {
+  for (int i = 0; i < 3; ++i) r[i] = w_ * x[0][i];
+  if (j && j[0]) {
+    Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> J(j[0]);
+    J = w_ * Eigen::Matrix3d::Identity();
+  }
+  return true;
+}
+
 }  // namespace canyon::estimator

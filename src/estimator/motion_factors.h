@@ -10,6 +10,9 @@
 //
 // ClockDriftFactor — random walk of the receiver clock drift d (m/s): r = (d_k - d_{k-1}) / (s sqrt(dt)).
 //
+// ZeroVelocityFactor — zero-velocity update of a state the IMU and the window's own prediction
+//   both call stationary: r = v / sigma (3), v ECEF. Parameter block: v (3).
+//
 // DopplerFactor — undifferenced Doppler of one satellite at the rover, frames ECEF:
 //   -lambda D = u^T (v_s - v) + d - c ddt_s + e,   u = (s - p) / |s - p|,  e ~ N(0, sigma^2)
 //   Parameter blocks: v (3), d (1). The line of sight u is fixed at construction (from the
@@ -33,6 +36,15 @@ class ClockDriftFactor : public ceres::SizedCostFunction<1, 1, 1> {
  public:
   ClockDriftFactor(double dt, double sigma_mps_per_sqrt_s);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
+  double w_;
+};
+
+class ZeroVelocityFactor : public ceres::SizedCostFunction<3, 3> {
+ public:
+  explicit ZeroVelocityFactor(double sigma_mps) : w_(1.0 / sigma_mps) {}
+  bool Evaluate(double const* const* x, double* r, double** j) const override;
 
  private:
   double w_;

@@ -178,8 +178,14 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
   if (prev) {
     p0 = Eigen::Map<const Eigen::Vector3d>(prev->p) + dt * Eigen::Map<const Eigen::Vector3d>(prev->v);
     if (prev->inertial && dt > 0.0 && (predicted = predictState(*prev, ts))) p0 = antenna(*predicted);
-    // A long gap, or a prediction far from the code solution, means the window no longer holds.
-    if (dt <= 0.0 || dt > opt_.max_gap_s || (p0 - apriori).norm() > 100.0) {
+    // A long gap, or a prediction far from the code solution for a while, means the window no
+    // longer holds. One far SPP epoch is not enough: in a street canyon a single NLOS-ridden SPP
+    // fix lands 100 m off, and restarting from it throws a good window away.
+    const bool far = (p0 - apriori).norm() > opt_.reset_distance_m;
+    if (!far) far_since_.reset();
+    else if (!far_since_) far_since_ = ts;
+    if (dt <= 0.0 || dt > opt_.max_gap_s || (far && ts - *far_since_ >= opt_.reset_after_s)) {
+      far_since_.reset();
       resetWindow();
       prev = nullptr;
       p0 = apriori;

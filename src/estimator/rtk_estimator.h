@@ -36,6 +36,8 @@ struct RtkOptions {
   double clock_drift_sigma = 2.0;    ///< random walk of the clock drift, m/s/sqrt(s)
   double sigma_doppler_mps = 0.1;    ///< zenith Doppler sigma, m/s
   double max_gap_s = 30.0;           ///< longer gaps reset the window
+  double reset_distance_m = 100.0;   ///< a prediction this far from the SPP fix ...
+  double reset_after_s = 1.0;        ///< ... for this long resets the window
   double max_age_s = 30.0;           ///< oldest usable base epoch
   double amb_prior_sigma_m = 30.0;   ///< initial prior of a new ambiguity, m
   double outlier_sigma = 4.0;        ///< reject DD residuals beyond this many sigma
@@ -138,7 +140,8 @@ class RtkEstimator {
   GnssWindow window_;
   std::unique_ptr<InertialModel> ins_;
   DenseWindowSolver dense_;
-  bool information_fresh_ = false;  ///< dense_.information() is at the window's current state
+  bool information_fresh_ = false;
+  std::optional<GpsTime> far_since_;  ///< first epoch of the current run of far SPP fixes  ///< dense_.information() is at the window's current state
   gnss::CmpTracker cmp_;
   std::map<std::pair<gnss::SatId, char>, ArcState> arcs_;
   gnss::CycleSlipDetector rover_slips_, base_slips_;

@@ -5,7 +5,8 @@
 //
 // Motion factors between consecutive states i -> j:
 //   both inertial:        EcefImuFactor (IMU preintegration, its bias rows are the random walk)
-//                         and ClockDriftFactor; no constant-velocity factor;
+//                         and ClockDriftFactor; no constant-velocity factor; ZeroVelocityFactor on
+//                         j when the IMU and the prediction say it stands still;
 //   j the first inertial: none but ClockDriftFactor; j gets the alignment prior on q, b and is
 //                         tied to the earlier (antenna) states through the shared ambiguities;
 //   neither inertial:     ConstantVelocityFactor and ClockDriftFactor (rtk).
@@ -94,6 +95,10 @@ EpochState& RtkEstimator::addState(GpsTime t, EpochState* prev, double dt, const
     if (ceres::CostFunction* f = ins_->imuFactor(*prev, s))
       window_.problem().AddResidualBlock(f, nullptr, {prev->q, prev->p, prev->v, prev->b, s.q, s.p, s.v, s.b});
     window_.problem().AddResidualBlock(new ClockDriftFactor(dt, opt_.clock_drift_sigma), nullptr, prev->d, s.d);
+    // Standing still (a stop at a crossing): without this, NLOS code drags the position while the
+    // IMU factors alone let it drift at the accelerometer-bias level.
+    if (ins_->zeroVelocity(s))
+      window_.problem().AddResidualBlock(new ZeroVelocityFactor(ins_->options().zupt_sigma_mps), nullptr, s.v);
     return s;
   }
   if (ins_)

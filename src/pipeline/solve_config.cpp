@@ -73,6 +73,8 @@ void SolveConfig::bind(config::Registry& r) {
   r.add("rtk.clock_drift_sigma", rtk.clock_drift_sigma, "m/s/sqrt(s)", "receiver clock-drift random walk");
   r.add("rtk.sigma_doppler_mps", rtk.sigma_doppler_mps, "m/s", "zenith Doppler sigma");
   r.add("rtk.max_gap_s", rtk.max_gap_s, "s", "longer gaps restart the window");
+  r.add("rtk.reset_distance_m", rtk.reset_distance_m, "m", "a prediction this far from the SPP fix...");
+  r.add("rtk.reset_after_s", rtk.reset_after_s, "s", "...for this long restarts the window");
   r.add("rtk.max_age_s", rtk.max_age_s, "s", "oldest usable base epoch");
   r.add("rtk.outlier_sigma", rtk.outlier_sigma, "", "reject DD residuals beyond this many sigma");
   r.add("rtk.max_outlier_rounds", rtk.max_outlier_rounds, "", "DD observations rejected per epoch at most (one per re-solve)");
@@ -98,6 +100,9 @@ void SolveConfig::bind(config::Registry& r) {
   r.add("ins.init_accel_bias_sigma", ins.init_accel_bias_sigma, "m/s^2", "prior sigma of the accelerometer bias");
   r.add("ins.max_accel_bias", ins.max_accel_bias, "m/s^2", "larger accelerometer bias estimates reset the window");
   r.add("ins.max_gyro_bias", ins.max_gyro_bias, "rad/s", "larger gyro bias estimates reset the window");
+  r.add("ins.zupt", ins.zupt, "zero-velocity updates when the IMU is stationary and the predicted speed low");
+  r.add("ins.zupt_sigma_mps", ins.zupt_sigma_mps, "m/s", "sigma of a zero-velocity update");
+  r.add("ins.zupt_max_speed_mps", ins.zupt_max_speed_mps, "m/s", "no zero-velocity update above this predicted speed");
   r.add("rtk.cmp_weights_phase", rtk.stochastic.cmp_weights_phase, "CMP term also weights the phase");
   r.add("rtk.cn0_ref_dbhz", rtk.stochastic.cn0_ref_dbhz, "dB-Hz", "variances x 10^((ref - C/N0)/10) below this C/N0; 0 off");
 }

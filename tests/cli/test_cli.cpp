@@ -196,6 +196,47 @@ TEST(Cli, SolveIsRepeatableAcrossProcesses) {
   fs::remove_all(dir);
 }
 
+// Issue 5's outage scenario: the built-in tunnel (10 s without any satellite, from 30 s to 40 s)
+// on a low-rise road, consumer MEMS IMU. rtk-ins carries the position through the tunnel on the
+// IMU alone to within 1 m and is fixed again within 10 s of the satellites' return.
+TEST(Cli, RtkInsBridgesTheTunnelAndFixesAgain) {
+  const fs::path dir = tmpDir() / "tunnel";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "t.yaml") << "base: tunnel\ncamera:\n  rate_hz: 0.1\ncity:\n  height_min_m: 3\n  height_max_m: 6\n";
+  ASSERT_EQ(run("simulate --scenario " + (dir / "t.yaml").string() + " --duration 60 --out " + (dir / "d").string()).rc, 0);
+  ASSERT_EQ(run("solve --mode rtk-ins --dataset " + (dir / "d").string() + " --out " + (dir / "ri.pos").string()).rc, 0);
+  ASSERT_EQ(run("eval --truth " + (dir / "d/truth.csv").string() + " --solution " + (dir / "ri.pos").string() +
+                " --plots " + (dir / "p").string()).rc, 0);
+  std::ifstream f(dir / "p/eval_epochs.csv");
+  std::string line;
+  std::getline(f, line);  // t_s,e_m,n_m,u_m,err_3d_m,q,...
+  double t0 = -1.0, err_end = -1.0, first_fix_after = -1.0;
+  int inside = 0, inside_imu_only = 0;
+  while (std::getline(f, line)) {
+    std::stringstream ss(line);
+    std::string c[6];
+    for (auto& x : c) std::getline(ss, x, ',');
+    const double t = std::stod(c[0]), err = std::stod(c[4]);
+    const int q = std::stoi(c[5]);
+    if (t0 < 0) t0 = t;
+    const double rel = t - t0;
+    if (rel > 31.0 && rel < 39.5) {  // satellites along the road still reach the entry
+      ++inside;
+      inside_imu_only += q == 7;
+      err_end = err;  // the last epoch before the exit
+    }
+    if (rel >= 39.5 && first_fix_after < 0 && q == 1) first_fix_after = rel;
+  }
+  EXPECT_GT(inside, 80);                  // a solution at every 10 Hz epoch in the tunnel
+  EXPECT_EQ(inside_imu_only, inside);     // on the IMU alone
+  EXPECT_GE(err_end, 0.0);
+  EXPECT_LT(err_end, 1.0);
+  EXPECT_GE(first_fix_after, 39.5);
+  EXPECT_LT(first_fix_after, 50.0);
+  fs::remove_all(dir);
+}
+
 TEST(Cli, SimulateErrors) {
   const fs::path dir = tmpDir();
   EXPECT_EQ(run("simulate --scenario no-such-scenario --out " + (dir / "x").string()).rc, 2);

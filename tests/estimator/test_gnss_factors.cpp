@@ -154,3 +154,13 @@ TEST(MotionFactors, DopplerAndClockDriftJacobians) {
   double d0 = 1.0, d1 = 1.3;
   expectJacobiansOk(c, {&d0, &d1});
 }
+
+TEST(MotionFactors, ZeroVelocityResidualAndJacobian) {
+  ZeroVelocityFactor f(0.02);
+  Eigen::Vector3d v(0.01, -0.04, 0.002);
+  double r[3];
+  const double* params[] = {v.data()};
+  f.Evaluate(params, r, nullptr);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(r[i], v(i) / 0.02, 1e-12);
+  expectJacobiansOk(f, {v.data()});
+}
