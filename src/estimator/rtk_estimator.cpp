@@ -175,6 +175,7 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
   double dt = prev ? ts - prev->time : 0.0;
   Eigen::Vector3d p0 = apriori;
   std::optional<EpochState> predicted;  // inertial: the IMU state mechanized to this epoch
+  bool far_from_spp = false;            // the prediction is already far from the SPP fix
   if (prev) {
     p0 = Eigen::Map<const Eigen::Vector3d>(prev->p) + dt * Eigen::Map<const Eigen::Vector3d>(prev->v);
     if (prev->inertial && dt > 0.0 && (predicted = predictState(*prev, ts))) p0 = antenna(*predicted);
@@ -182,6 +183,7 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
     // longer holds. One far SPP epoch is not enough: in a street canyon a single NLOS-ridden SPP
     // fix lands 100 m off, and restarting from it throws a good window away.
     const bool far = (p0 - apriori).norm() > opt_.reset_distance_m;
+    far_from_spp = far;
     if (!far) far_since_.reset();
     else if (!far_since_) far_since_ = ts;
     if (dt <= 0.0 || dt > opt_.max_gap_s || (far && ts - *far_since_ >= opt_.reset_after_s)) {
@@ -307,6 +309,15 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
   out.pos = antenna(s);
   out.vel = Eigen::Map<const Eigen::Vector3d>(s.v);
   out.quality = any_phase ? 2 : 4;
+  // A solve that lands far from both the prediction's neighbourhood and the SPP fix has been
+  // carried off by a few bad observations (a handful of satellites, GDOP in the twenties): the
+  // epoch gets no RTK solution (the pipeline writes SPP) and the window restarts.
+  if (out.valid && !far_from_spp && (out.pos - apriori).norm() > opt_.reset_distance_m) {
+    out.valid = false;
+    out.note = "window solution left the SPP fix: window reset";
+    resetWindow();
+    return out;
+  }
   if (out.valid) resolve(out, phase_groups);
   if (s.inertial) {
     finishInertial(out, s);  // may reset the window

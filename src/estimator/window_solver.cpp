@@ -65,12 +65,22 @@ DenseSolverSummary DenseWindowSolver::solve(ceres::Problem& problem, const std::
   double lambda = opt.initial_lambda;
   std::vector<double> x_saved, scratch;
   Eigen::MatrixXd A;
+  Eigen::LLT<Eigen::MatrixXd> llt;
   Eigen::LDLT<Eigen::MatrixXd> ldlt;
   for (int it = 0; it < opt.max_iterations; ++it) {
     A = H_;
     A.diagonal() += lambda * H_.diagonal().cwiseMax(1e-6).cwiseMin(1e32);
-    ldlt.compute(A);
-    const Eigen::VectorXd dx = -ldlt.solve(g_);
+    // Blocked Cholesky (GEMM inside) is several times faster than Eigen's unblocked LDLT at a
+    // few hundred unknowns; the damped matrix is positive definite unless a direction carries no
+    // information at all, and then the pivoted LDLT takes over.
+    Eigen::VectorXd dx;
+    llt.compute(A);
+    if (llt.info() == Eigen::Success) {
+      dx = -llt.solve(g_);
+    } else {
+      ldlt.compute(A);
+      dx = -ldlt.solve(g_);
+    }
     ++sum.iterations;
     if (!dx.allFinite()) {
       lambda *= 10.0;

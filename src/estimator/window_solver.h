@@ -6,7 +6,7 @@
 // sparse normal Cholesky rebuilds the symbolic structure of J^T J on every Solve and factors a
 // dense matrix coefficient by coefficient; on the Septentrio set that is 80 % of its 5 ms per
 // solve. Here each iteration is one dense linearization (estimator/linearization.h) and one dense
-// LDLT of the damped system
+// Cholesky factorization of the damped system
 //     (H + lambda D) dx = -g,   D = diag(H) clamped to [1e-6, 1e32] (as Ceres' LM),
 // followed by x <- x [+] dx on each block's manifold; a step that does not lower the cost is
 // undone and lambda grows tenfold, an accepted one shrinks it. It stops when the relative cost

@@ -80,16 +80,14 @@ RunStats runRtk(const SolveConfig& cfg, const GnssInputs& in, SolutionWriter& ou
   estimator::RtkEstimator rtk(ro, in.nav, base_pos);
   rtk.setGlonassChannels(in.rover.header.glonass_slots, in.base->header.glonass_slots);
   gnss::BaseAligner aligner(in.base->epochs, cfg.pair_tolerance_s, ro.max_age_s);
-  const gnss::SppOptions spp_opt = sppOptionsFor(cfg);
 
   RunStats st;
-  gnss::SppSequence spp_seq(spp_opt);
-  if (in.rover.header.approx_pos.norm() > 6.0e6) spp_seq.setPosition(in.rover.header.approx_pos);
+  SppStage spp_stage(cfg, in);
   Progress progress("rtk", in.rover.epochs.size());
   for (const auto& epoch : in.rover.epochs) {
     ++st.epochs;
     progress.update(st.epochs);
-    const gnss::SppSolution spp = spp_seq.solve(epoch, in.nav);
+    const gnss::SppSolution spp = spp_stage.solve(epoch, in.nav);
     double age = 0.0;
     const gnss::ObsEpoch* base = aligner.pair(epoch.time, age);
     SolutionEpoch e;

@@ -82,8 +82,7 @@ RunStats runRtkIns(const SolveConfig& cfg, const GnssInputs& in, const InsInputs
   rtk.setGlonassChannels(in.rover.header.glonass_slots, in.base->header.glonass_slots);
   rtk.enableInertial(inertialOptionsFor(cfg, ins), ins.samples);
   gnss::BaseAligner aligner(in.base->epochs, cfg.pair_tolerance_s, cfg.rtk.max_age_s);
-  gnss::SppSequence spp_seq(sppOptionsFor(cfg));
-  if (in.rover.header.approx_pos.norm() > 6.0e6) spp_seq.setPosition(in.rover.header.approx_pos);
+  SppStage spp_stage(cfg, in);
   const double dt_nom = nominalInterval(in.rover.epochs);
   const int64_t rate_step_ns = cfg.output_rate_hz > 0.0 ? std::llround(1e9 / cfg.output_rate_hz) : 0;
 
@@ -122,7 +121,7 @@ RunStats runRtkIns(const SolveConfig& cfg, const GnssInputs& in, const InsInputs
   for (const auto& epoch : in.rover.epochs) {
     ++st.epochs;
     progress.update(st.epochs);
-    const gnss::SppSolution spp = spp_seq.solve(epoch, in.nav);
+    const gnss::SppSolution spp = spp_stage.solve(epoch, in.nav);
     const GpsTime t = spp.valid ? receptionTime(spp) : epoch.time;
     // Bridge epochs missing from the rover file on the IMU alone.
     if (last_t && t - *last_t > 1.5 * dt_nom) {

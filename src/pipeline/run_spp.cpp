@@ -41,29 +41,38 @@ SolutionEpoch toSolutionEpoch(const gnss::SppSolution& s) {
   return e;
 }
 
+SppStage::SppStage(const SolveConfig& cfg, const GnssInputs& in)
+    : use_filter_(cfg.spp_doppler_filter), seq_(sppOptionsFor(cfg)), filter_(cfg.spp_filter) {
+  if (in.rover.header.approx_pos.norm() > 6.0e6) seq_.setPosition(in.rover.header.approx_pos);
+}
+
+gnss::SppSolution SppStage::solve(const gnss::ObsEpoch& epoch, const gnss::NavData& nav) {
+  gnss::SppSolution s = seq_.solve(epoch, nav);
+  coasted_ = false;
+  if (s.valid && use_filter_) {
+    const gnss::SppFilterOutput f = filter_.update(s);
+    s.pos = f.pos;
+    s.pos_cov = f.pos_cov;
+    coasted_ = f.coasted;
+  }
+  return s;
+}
+
 RunStats runSpp(const SolveConfig& cfg, const GnssInputs& in, SolutionWriter& out) {
-  const gnss::SppOptions opt = sppOptionsFor(cfg);
   RunStats st;
   // The sequence carries the last position and the inter-system clock offsets from epoch to
   // epoch; under blockage one system with two satellites still helps once its offset is known.
-  gnss::SppSequence seq(opt);
-  if (in.rover.header.approx_pos.norm() > 6.0e6) seq.setPosition(in.rover.header.approx_pos);
-  gnss::SppPositionFilter filter(cfg.spp_filter);
+  SppStage spp(cfg, in);
   Progress progress("spp", in.rover.epochs.size());
   for (const auto& epoch : in.rover.epochs) {
     ++st.epochs;
     progress.update(st.epochs);
-    const gnss::SppSolution s = seq.solve(epoch, in.nav);
+    const gnss::SppSolution s = spp.solve(epoch, in.nav);
     for (const auto& sat : s.sats)
       if (!sat.used) ++st.rejected_obs;
     if (!s.valid) continue;
+    if (spp.lastCoasted()) ++st.gated_fixes;
     SolutionEpoch e = toSolutionEpoch(s);
-    if (cfg.spp_doppler_filter) {
-      const gnss::SppFilterOutput f = filter.update(s);
-      e.pos = f.pos;
-      e.pos_cov = f.pos_cov;
-      if (f.coasted) ++st.gated_fixes;
-    }
     e.pos -= antennaDeltaEcef(in.rover.header, e.pos);  // antenna -> marker
     out.write(e);
     ++st.solutions;
