@@ -29,6 +29,23 @@ CityBox decorate(CityBox b, Rng& rng) {
   return b;
 }
 
+// The street of city.streets that a lot [x0, x1] x [y0, y1] fronts (its facade lies within the
+// setback of the street's facade line), or null.
+const StreetSpec* frontedStreet(const CitySpec& city, const StreetGrid& grid, double x0, double y0, double x1,
+                                double y1) {
+  const double tol = city.setback_m + 1e-6;
+  for (const StreetSpec& t : city.streets) {
+    const bool ew = t.axis == "ew";
+    const int n = ew ? grid.countEw() : grid.countNs();
+    const int i = n / 2 + t.offset;
+    if (i < 0 || i >= n) continue;
+    const double c = ew ? grid.ewY(i) : grid.nsX(i), half = 0.5 * (ew ? grid.ewWidth(i) : grid.nsWidth(i));
+    const double lo = ew ? y0 : x0, hi = ew ? y1 : x1;
+    if (std::abs(hi - (c - half)) <= tol || std::abs(lo - (c + half)) <= tol) return &t;
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 std::vector<CityBox> buildBuildings(const CitySpec& city, const StreetGrid& grid) {
@@ -46,7 +63,10 @@ std::vector<CityBox> buildBuildings(const CitySpec& city, const StreetGrid& grid
         double x = r.x0;
         for (double dx : wx) {
           const bool gap = rng.bernoulli(city.gap_probability);
-          const double h = rng.uniform(city.height_min_m, city.height_max_m);
+          // One draw per lot whichever range applies, so the other lots keep their heights.
+          const StreetSpec* street = frontedStreet(city, grid, x, y, x + dx, y + dy);
+          const double h = street ? rng.uniform(street->height_min_m, street->height_max_m)
+                                  : rng.uniform(city.height_min_m, city.height_max_m);
           if (!gap) {
             CityBox b;
             b.center_w = {x + dx / 2, y + dy / 2};

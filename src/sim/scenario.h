@@ -61,6 +61,16 @@ struct BuildingSpec {
   double yaw_deg = 0.0;                   ///< deg, rotation about up (counter-clockwise from east)
 };
 
+/// One street of the grid with its own width and its own heights for the buildings that line
+/// it (both sides, its whole length): a narrow street between towers, a real street canyon.
+struct StreetSpec {
+  std::string axis = "ns";     ///< ns (the street runs north-south) | ew (east-west)
+  int offset = 0;              ///< streets from the one through the origin (0), east / north positive
+  double width_m = 13.0;       ///< m, facade to facade (sidewalks included)
+  double height_min_m = 60.0;  ///< m, buildings fronting the street, lowest
+  double height_max_m = 120.0; ///< m, highest
+};
+
 /// A Manhattan grid of streets with buildings on the blocks between them. The origin is the
 /// crossing in the middle of the grid.
 struct CitySpec {
@@ -79,6 +89,10 @@ struct CitySpec {
   double setback_m = 0.0;              ///< m, facades behind the back of the sidewalk
   double gap_probability = 0.08;       ///< share of lots left empty (plazas, alleys)
   std::vector<BuildingSpec> buildings; ///< added to the procedural ones
+  /// Streets with their own width and frontage heights. Default: the north-south street through
+  /// the origin is 13 m wide between 60-120 m towers (H/W about 7, as the side streets of Tsim
+  /// Sha Tsui and Mong Kok), the rest of the grid 15-25 m between 30-100 m buildings.
+  std::vector<StreetSpec> streets = {StreetSpec{}};
 };
 
 /// Other road users. Densities are per km of lane, sidewalk or kerb over the whole grid;

@@ -74,6 +74,14 @@ void visitScenario(V& v, Scenario& s) {
              v.value("height_m", b.height_m, "m", "height");
              v.value("yaw_deg", b.yaw_deg, "deg", "rotation, counter-clockwise from east");
            });
+    v.list("streets", c.streets, "streets with their own width and frontage heights (street canyons)",
+           [&](StreetSpec& t) {
+             v.value("axis", t.axis, "", "ns (runs north-south) or ew");
+             v.value("offset", t.offset, "", "streets from the one through the origin, east / north positive");
+             v.value("width_m", t.width_m, "m", "facade to facade");
+             v.value("height_min_m", t.height_min_m, "m", "fronting buildings, lowest");
+             v.value("height_max_m", t.height_max_m, "m", "fronting buildings, highest");
+           });
   });
   v.section("traffic", "other road users", [&] {
     auto& t = s.traffic;

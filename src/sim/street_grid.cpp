@@ -29,6 +29,12 @@ StreetGrid::StreetGrid(const CitySpec& city) : sidewalk_(city.sidewalk_m) {
     ns_w_.push_back(rng.uniform(city.street_width_min_m, city.street_width_max_m));
   for (int j = 0; j < city.streets_ew; ++j)
     ew_w_.push_back(rng.uniform(city.street_width_min_m, city.street_width_max_m));
+  // Streets with their own width (the draws above stay, so the other widths do not change).
+  for (const StreetSpec& t : city.streets) {
+    std::vector<double>& w = t.axis == "ew" ? ew_w_ : ns_w_;
+    const int i = static_cast<int>(w.size()) / 2 + t.offset;
+    if (i >= 0 && i < static_cast<int>(w.size())) w[static_cast<std::size_t>(i)] = t.width_m;
+  }
   layout(city.streets_ns, city.block_m, ns_w_, ns_x_);
   layout(city.streets_ew, city.block_m, ew_w_, ew_y_);
 

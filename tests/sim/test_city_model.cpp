@@ -189,3 +189,53 @@ TEST(CityModel, FastEnoughForGnssSynthesis) {
   EXPECT_LT(s, 5.0);
   RecordProperty("seconds_per_20k", std::to_string(s));
 }
+
+// A street of city.streets gets its width, and only the buildings fronting it get its heights:
+// the other streets keep their widths and the other lots their heights (same random draws).
+TEST(CityModel, CanyonStreetIsNarrowAndTall) {
+  CitySpec plain;
+  plain.streets.clear();
+  CitySpec canyon = plain;
+  canyon.streets = {StreetSpec{"ns", 0, 13.0, 60.0, 120.0}, StreetSpec{"ew", 1, 14.0, 150.0, 160.0}};
+  const StreetGrid g0(plain), g1(canyon);
+  const int mi = g1.countNs() / 2, mj = g1.countEw() / 2;
+  EXPECT_EQ(g1.nsWidth(mi), 13.0);
+  EXPECT_EQ(g1.ewWidth(mj + 1), 14.0);
+  for (int i = 0; i < g1.countNs(); ++i)
+    if (i != mi) {
+      EXPECT_EQ(g1.nsWidth(i), g0.nsWidth(i));
+    }
+  EXPECT_EQ(g1.ewWidth(mj), g0.ewWidth(mj));
+
+  const std::vector<CityBox> b0 = buildBuildings(plain, g0), b1 = buildBuildings(canyon, g1);
+  ASSERT_EQ(b0.size(), b1.size());
+  std::size_t fronting = 0;
+  for (std::size_t k = 0; k < b1.size(); ++k) {
+    const CityBox& b = b1[k];
+    const double west = b.center_w.x() - b.half_size.x(), east = b.center_w.x() + b.half_size.x();
+    const double south = b.center_w.y() - b.half_size.y(), north = b.center_w.y() + b.half_size.y();
+    const double cx = g1.nsX(mi), hx = 0.5 * g1.nsWidth(mi), cy = g1.ewY(mj + 1), hy = 0.5 * g1.ewWidth(mj + 1);
+    const bool on_ns = std::abs(east - (cx - hx)) < 1e-6 || std::abs(west - (cx + hx)) < 1e-6;
+    const bool on_ew = std::abs(north - (cy - hy)) < 1e-6 || std::abs(south - (cy + hy)) < 1e-6;
+    if (on_ns) {
+      ++fronting;
+      EXPECT_GE(b.z1, 60.0);
+      EXPECT_LE(b.z1, on_ew ? 160.0 : 120.0);
+    } else if (on_ew) {
+      EXPECT_GE(b.z1, 150.0);
+    } else {
+      EXPECT_EQ(b.z1, b0[k].z1) << "a lot away from the canyon streets changed height";
+    }
+  }
+  // Both sides of a 7-block street (with the outer ring), several lots per block side.
+  EXPECT_GT(fronting, 2u * 8u * 2u);
+  // From the lane, mid-block, the sky across the canyon is closed up to 75 deg elevation where
+  // the lot beside the lane is built (most are: gap_probability 0.08).
+  const CityModel city(b1);
+  int closed = 0, points = 0;
+  for (int j = 0; j + 1 < g1.countEw(); ++j, ++points) {
+    const Eigen::Vector3d p(g1.nsX(mi) + 1.75, 0.5 * (g1.ewY(j) + g1.ewY(j + 1)), 1.85);
+    closed += city.blocked(p, dirFromAzEl(90, 75)) && city.blocked(p, dirFromAzEl(270, 75));
+  }
+  EXPECT_GE(closed, points / 2);
+}

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "common/diagnostics.h"
@@ -59,7 +60,32 @@ TEST(Scenario, RoundTripKeepsEveryValue) {
   EXPECT_EQ(r.trajectory.waypoints.size(), s.trajectory.waypoints.size());
   EXPECT_EQ(r.trajectory.waypoints.back().e_m, s.trajectory.waypoints.back().e_m);
   EXPECT_TRUE(r.trajectory.tunnel.enabled);
+  ASSERT_EQ(r.city.streets.size(), 1u);
+  EXPECT_EQ(r.city.streets[0].width_m, s.city.streets[0].width_m);
   EXPECT_EQ(formatScenario(r), formatScenario(s));
+}
+
+// The urban canyon holds a narrow street between towers; the suburb of open-sky does not, and
+// its receiver has the clear-sky error budget (docs/simulator.md).
+TEST(Scenario, CanyonStreetAndOpenSkyBudget) {
+  const Scenario u = scenarioByName("urban-canyon"), o = scenarioByName("open-sky");
+  ASSERT_EQ(u.city.streets.size(), 1u);
+  EXPECT_EQ(u.city.streets[0].axis, "ns");
+  EXPECT_EQ(u.city.streets[0].offset, 0);
+  EXPECT_GT(u.city.streets[0].height_min_m / u.city.streets[0].width_m, 4.0);
+  EXPECT_TRUE(o.city.streets.empty());
+  EXPECT_LT(o.gnss.thermal_noise.carrier_sigma_m, u.gnss.thermal_noise.carrier_sigma_m);
+  EXPECT_LT(o.gnss.cycle_slips.rate_per_min, u.gnss.cycle_slips.rate_per_min);
+  EXPECT_LT(o.gnss.thermal_noise.fading_db, u.gnss.thermal_noise.fading_db);
+  // Roofs below 11 deg from the near lane: (height_max - antenna) / (half street - lane + setback).
+  const double near_m = 0.5 * o.city.street_width_min_m - o.trajectory.lane_offset_m + o.city.setback_m;
+  const double antenna_m = o.trajectory.body_height_m + o.gnss.antenna_lever_arm_b.z();
+  EXPECT_LT(std::atan2(o.city.height_max_m - antenna_m, near_m) * 180.0 / 3.14159265358979323846, 11.0);
+
+  EXPECT_NE(errorOf("city:\n  streets:\n    - {axis: up}\n").find("city.streets[0].axis"), std::string::npos);
+  EXPECT_NE(errorOf("city:\n  streets:\n    - {offset: 9}\n").find("city.streets[0].offset"), std::string::npos);
+  EXPECT_NE(errorOf("city:\n  streets:\n    - {width_m: 8}\n").find("city.streets[0].width_m"), std::string::npos);
+  EXPECT_TRUE(parseScenario("city:\n  streets: []\n", "s.yaml").city.streets.empty());
 }
 
 TEST(Scenario, PartialFileKeepsDefaultsAndBase) {
