@@ -6,6 +6,12 @@
 //   frontend_sim_report DIR [--detector oracle|oracle-boxes|oracle-moving|PATH]
 //       [--every-frame] [--frames N] [--margin PX] [--motion PX] [--epipolar PX] [--label TEXT]
 //       [--baseline FRAMES] [--sigmas K]     (FrontendOptions::baseline_frames / _noise_sigmas)
+//       [--sigmas2 K]                        (two-frame DynamicFilterOptions::noise_sigmas)
+//       [--no-track-labels] [--epipolar-decides] [--forward-only] [--isotropic]
+//                                            (switch off labels_by_track, reprojection_decides,
+//                                             reprojection_both_ways, reprojection_anisotropic)
+//       [--dump FILE]                        (one CSV row per observation: truth, distance to
+//                                             the nearest other label, class, both tests)
 //
 // oracle: the labels' pixels of every dynamic-class object, moving or parked; oracle-boxes:
 // their bounding boxes (what a box detector marks); oracle-moving: moving objects only. The
@@ -40,8 +46,22 @@ struct Args {
   int margin = 0;
   double motion = -1, epipolar = -1;
   int baseline = -1;
-  double sigmas = -1;
+  double sigmas = -1, sigmas2 = -1;
+  bool track_labels = true, reprojection_decides = true, both_ways = true, anisotropic = true;
+  std::string dump;  // per-observation CSV for analysis
 };
+
+// Chebyshev distance from px to the nearest pixel of another label id (max_r + 1 if none).
+int edgeDistance(const cv::Mat& label16, cv::Point2f px, int max_r) {
+  const int u = std::clamp(static_cast<int>(std::lround(px.x)), 0, label16.cols - 1);
+  const int v = std::clamp(static_cast<int>(std::lround(px.y)), 0, label16.rows - 1);
+  const uint16_t id = label16.at<uint16_t>(v, u);
+  for (int r = 1; r <= max_r; ++r)
+    for (int y = std::max(0, v - r); y <= std::min(label16.rows - 1, v + r); ++y)
+      for (int x = std::max(0, u - r); x <= std::min(label16.cols - 1, u + r); ++x)
+        if ((std::abs(y - v) == r || std::abs(x - u) == r) && label16.at<uint16_t>(y, x) != id) return r;
+  return max_r + 1;
+}
 
 double pct(const std::vector<float>& v, double q) {
   std::vector<float> s;
@@ -89,6 +109,12 @@ int main(int argc, char** argv) {
     else if (k == "--label") a.label = val();
     else if (k == "--baseline") a.baseline = std::stoi(val());
     else if (k == "--sigmas") a.sigmas = std::stod(val());
+    else if (k == "--dump") a.dump = val();
+    else if (k == "--sigmas2") a.sigmas2 = std::stod(val());
+    else if (k == "--no-track-labels") a.track_labels = false;
+    else if (k == "--epipolar-decides") a.reprojection_decides = false;
+    else if (k == "--forward-only") a.both_ways = false;
+    else if (k == "--isotropic") a.anisotropic = false;
     else if (!k.starts_with("--") && a.dir.empty()) a.dir = k;
     else {
       std::fprintf(stderr, "unknown argument %s\n", k.c_str());
@@ -107,6 +133,11 @@ int main(int argc, char** argv) {
     if (a.epipolar > 0) fo.filter.epipolar_threshold_px = a.epipolar;
     if (a.baseline >= 0) fo.baseline_frames = a.baseline;
     if (a.sigmas >= 0) fo.baseline_noise_sigmas = a.sigmas;
+    if (a.sigmas2 >= 0) fo.filter.noise_sigmas = a.sigmas2;
+    fo.labels_by_track = a.track_labels;
+    fo.filter.reprojection_decides = a.reprojection_decides;
+    fo.filter.reprojection_both_ways = a.both_ways;
+    fo.filter.reprojection_anisotropic = a.anisotropic;
     Frontend fe = Frontend::fromCalibrationFile(a.dir + "/calib.yaml", fo);
 
     std::unique_ptr<Detector> det;
@@ -151,6 +182,10 @@ int main(int argc, char** argv) {
     double fe_cpu_ms = 0.0;
     long frames = 0, keyframes = 0;
     int models[4] = {0, 0, 0, 0};
+    FILE* dump = a.dump.empty() ? nullptr : std::fopen(a.dump.c_str(), "w");
+    if (dump)
+      std::fprintf(dump, "frame,id,truth,obj,edge,cls,held,region,src,model,len,flow,has_pt,depth,epi,epi_lim,epi_f,mtest,mot,mot_lim,"
+                         "mot_f,bframes,bmodel,bepi,bepi_lim,bepi_f,bmtest,bmot,bmot_lim,bmot_f\n");
     while (auto f = src.next()) {
       if (a.frames > 0 && frames >= a.frames) break;
       const cv::Mat mask = det && a.every_frame ? runDetector(*f) : cv::Mat();
@@ -167,6 +202,22 @@ int main(int argc, char** argv) {
       for (const FrameFeature& ft : out.features) {
         if (ft.cls() == FeatureClass::kNew) continue;
         const FeatureTruth t = featureTruth(label, ft.px_left, objects, s2);
+        if (dump) {
+          const FeatureTruth t0 = featureTruth(label, ft.px_left, objects, s0);
+          const int u = std::clamp(static_cast<int>(std::lround(ft.px_left.x)), 0, label.cols - 1);
+          const int v = std::clamp(static_cast<int>(std::lround(ft.px_left.y)), 0, label.rows - 1);
+          const FeatureDecision& d = ft.decision;
+          const BaselineTest& b = d.baseline;
+          std::fprintf(dump, "%ld,%llu,%s,%u,%d,%s,%d,%d,%s,%s,%d,%.3f,%d,%.2f,%.3f,%.3f,%d,%d,%.3f,%.3f,%d,%d,%s,%.3f,%.3f,%d,%d,%.3f,%.3f,%d\n",
+                       frames, static_cast<unsigned long long>(ft.id), toString(t0), label.at<uint16_t>(v, u),
+                       edgeDistance(label, ft.px_left, 12), toString(ft.cls()), ft.held ? 1 : 0, ft.region,
+                       toString(out.mask_source), toString(out.model), ft.track_length,
+                       std::hypot(ft.flow_px.x, ft.flow_px.y), ft.has_right ? 1 : 0, ft.depth_m, d.epipolar_px,
+                       d.epipolar_limit_px, d.epipolar_failed && d.epipolar_decides ? 1 : 0, static_cast<int>(d.motion_test), d.motion_px,
+                       d.motion_limit_px, d.motion_failed ? 1 : 0, b.frames, toString(b.model), b.epipolar_px,
+                       b.epipolar_limit_px, b.epipolar_failed && b.epipolar_decides ? 1 : 0, static_cast<int>(b.motion_test), b.motion_px,
+                       b.motion_limit_px, b.motion_failed ? 1 : 0);
+        }
         long* m = by_model[static_cast<int>(out.model)];
         if (t == FeatureTruth::kParked) ++m[0], m[1] += !ft.usable();
         if (t == FeatureTruth::kMoving) ++m[2], m[3] += ft.cls() != FeatureClass::kDynamic;
@@ -187,6 +238,7 @@ int main(int argc, char** argv) {
       }
       ++frames;
     }
+    if (dump) std::fclose(dump);
     std::printf("| detector | border px | mover obs | parked obs | precision | recall | parked kept | "
                 "detector-only precision | detector-only recall | detector-only parked kept | border obs |\n"
                 "|---|---|---|---|---|---|---|---|---|---|---|\n");

@@ -55,7 +55,9 @@ std::string FeatureDecision::reason() const {
                      : motion_test == MotionTest::kReprojection ? "reprojection"
                      : motion_test == MotionTest::kCheirality   ? "cheirality"
                                                                 : nullptr;
-  if (!std::isnan(epipolar_px)) s += fmt::format(": epipolar {:.2f} px{}", epipolar_px, epipolar_failed ? " (failed)" : "");
+  if (!std::isnan(epipolar_px))
+    s += fmt::format(": epipolar {:.2f} px{}", epipolar_px,
+                     !epipolar_failed ? "" : epipolar_decides ? " (failed)" : " (over its limit; reprojection decides)");
   if (test && motion_test == MotionTest::kCheirality) {
     s += fmt::format("{} cheirality Z0 {:.1f}{}", std::isnan(epipolar_px) ? ":" : ",", depth0_m,
                      motion_failed ? " (failed)" : "");
@@ -93,7 +95,7 @@ Eigen::Vector2d DynamicFilter::toPx(const Eigen::Vector2d& xn) const {
 
 namespace {
 void classify(FeatureDecision& d) {
-  const bool failed = d.epipolar_failed || d.motion_failed;
+  const bool failed = d.twoFrameFailed();
   if (d.region) d.cls = failed ? FeatureClass::kDynamic : FeatureClass::kCandidateKept;
   else d.cls = failed ? FeatureClass::kOutlier : FeatureClass::kStatic;
 }
@@ -151,7 +153,16 @@ FilterResult DynamicFilter::apply(const std::vector<FilterFeature>& in) const {
 void DynamicFilter::applyNoiseFloor(const std::vector<FilterFeature>& in, FilterResult& r) const {
   if (options_.noise_sigmas <= 0.0 || r.model == MotionModel::kNone) return;
   std::vector<double> epi, ang, flow, reproj;
-  auto flowPx = [&](const FilterFeature& q) { return (toPx(q.xn_cur) - toPx(q.xn_prev)).norm(); };
+  // Parallax: the flow left after the rotation, |x1 - pi(R x0)| (the whole flow without a
+  // rotation estimate). An error of the estimated translation direction turns the epipolar
+  // line of x0 about pi(R x0), where a point at infinity would be, so it moves x1 across its
+  // line in proportion to the parallax, not to the rotational part of the flow.
+  const bool rot = r.model == MotionModel::kEpipolar;
+  auto flowPx = [&](const FilterFeature& q) {
+    if (!rot) return (toPx(q.xn_cur) - toPx(q.xn_prev)).norm();
+    const Eigen::Vector3d y = r.R_c1_c0 * q.xn_prev.homogeneous();
+    return y.z() > 0 ? (toPx(q.xn_cur) - toPx(y.head<2>() / y.z())).norm() : (toPx(q.xn_cur) - toPx(q.xn_prev)).norm();
+  };
   for (std::size_t i = 0; i < in.size(); ++i) {
     const FeatureDecision& d = r.decisions[i];
     if (!in[i].has_prev || in[i].region != 0) continue;
@@ -188,7 +199,15 @@ void DynamicFilter::applyNoiseFloor(const std::vector<FilterFeature>& in, Filter
       const double base = d.motion_test == MotionTest::kFlow ? options_.motion_threshold_px
                                                              : options_.reprojection_threshold_px;
       const double sigma = d.motion_test == MotionTest::kFlow ? s_flow : s_rep;
-      d.motion_limit_px += (std::max(base, k * sigma) - base) * scale;
+      const double inc = (std::max(base, k * sigma) - base) * scale;
+      if (d.motion_test == MotionTest::kReprojection && std::isfinite(d.depth_shift_px)) {
+        const double tau = base * scale + inc;
+        const double c = std::max(tau, std::isfinite(d.epipolar_limit_px) ? d.epipolar_limit_px : 0.0);
+        d.motion_limit_px = reprojectionLimit(d.motion_px, d.reprojection_along_px, d.reprojection_across_px,
+                                              tau + 2.0 * d.depth_shift_px, c);
+      } else {
+        d.motion_limit_px += inc;
+      }
       d.motion_failed = d.motion_px > d.motion_limit_px;
     }
     if (d.cls != FeatureClass::kNew && d.cls != FeatureClass::kUnverified) classify(d);
@@ -209,6 +228,7 @@ void combineBaseline(FeatureDecision& d, const FeatureDecision& far, MotionModel
   b.motion_test = far.motion_test;
   b.epipolar_failed = far.epipolar_failed;
   b.motion_failed = far.motion_failed;
+  b.epipolar_decides = far.epipolar_decides;
   if (!d.region) return;
   if (d.cls == FeatureClass::kUnverified) d.cls = far.cls;
   else if (d.cls == FeatureClass::kCandidateKept && b.failed()) d.cls = FeatureClass::kDynamic;
@@ -263,19 +283,56 @@ void DynamicFilter::testPnpInHomography(const std::vector<FilterFeature>& in, co
 
 bool DynamicFilter::reprojectionTest(const FilterFeature& q, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
                                      FeatureDecision& d) const {
-  if (!q.p_prev_c || q.p_prev_c->z() <= 0.0) return false;
-  const Eigen::Vector3d p1 = R * *q.p_prev_c + t;
-  // The same ray one sigma deeper: how far depth noise alone moves the prediction.
-  const double z0 = q.p_prev_c->z();
-  const Eigen::Vector3d p1s = R * (*q.p_prev_c * ((z0 + q.depth_sigma_m) / z0)) + t;
-  if (p1.z() <= 0.0 || p1s.z() <= 0.0) return false;
-  const Eigen::Vector2d u = toPx(p1.head<2>() / p1.z()), us = toPx(p1s.head<2>() / p1s.z());
   const double scale = d.region ? 1.0 : options_.outlier_threshold_scale;
+  // Residual of the observation x_obs against the point P (camera frame a) moved into frame b
+  // by (Rab, tab), and its limit: the fixed part plus twice the shift that one sigma of P's
+  // stereo depth causes (the same ray one sigma deeper).
+  struct Res {
+    double r = 0, along = 0, across = 0, delta = 0, limit = 0;
+  };
+  auto test = [&](const Eigen::Vector3d& P, double sigma, const Eigen::Matrix3d& Rab, const Eigen::Vector3d& tab,
+                  const Eigen::Vector2d& x_obs, Res& o) {
+    const double z = P.z();
+    if (z <= 0.0) return false;
+    const Eigen::Vector3d p1 = Rab * P + tab, p1s = Rab * (P * ((z + sigma) / z)) + tab;
+    if (p1.z() <= 0.0 || p1s.z() <= 0.0) return false;
+    const Eigen::Vector2d u = toPx(p1.head<2>() / p1.z()), us = toPx(p1s.head<2>() / p1s.z());
+    const Eigen::Vector2d rv = toPx(x_obs) - u, dv = us - u;
+    o.r = rv.norm();
+    o.delta = dv.norm();
+    o.along = o.delta > 1e-9 ? std::abs(rv.dot(dv)) / o.delta : o.r;
+    o.across = std::sqrt(std::max(0.0, o.r * o.r - o.along * o.along));
+    const double tau = options_.reprojection_threshold_px * scale;
+    o.limit = reprojectionLimit(o.r, o.along, o.across, tau + 2.0 * o.delta, std::max(tau, d.epipolar_limit_px));
+    return true;
+  };
+  Res f, b;
+  const bool fwd = q.p_prev_c && test(*q.p_prev_c, q.depth_sigma_m, R, t, q.xn_cur, f);
+  // Backward: the current stereo point moved back into the previous frame. The two stereo
+  // points are independent measurements; a static feature with one bad disparity (a wrong
+  // stereo match) fails only the direction that uses it, a moving one fails both.
+  const bool bwd = options_.reprojection_both_ways && q.p_cur_c &&
+                   test(*q.p_cur_c, q.depth_sigma_cur_m, R.transpose(), -R.transpose() * t, q.xn_prev, b);
+  if (!fwd && !bwd) return false;
+  const Res& u = fwd && (!bwd || f.r / f.limit <= b.r / b.limit) ? f : b;  // the direction closer to static
   d.motion_test = MotionTest::kReprojection;
-  d.motion_px = (u - toPx(q.xn_cur)).norm();
-  d.motion_limit_px = options_.reprojection_threshold_px * scale + 2.0 * (us - u).norm();
+  d.motion_px = u.r;
+  d.motion_limit_px = u.limit;
+  d.reprojection_along_px = u.along;
+  d.reprojection_across_px = u.across;
+  d.depth_shift_px = u.delta;
   d.motion_failed = d.motion_px > d.motion_limit_px;
   return true;
+}
+
+double DynamicFilter::reprojectionLimit(double r, double along, double across, double a, double c) const {
+  // Depth noise moves the prediction along the ray's image (the epipolar line) only, so the
+  // allowance is an ellipse: a (fixed part + 2 depth shifts) along that line, c (the fixed
+  // part, or the epipolar test's own limit where that is larger) across it. Returned: its
+  // radius in the direction of the residual, so that "r > limit" is the test.
+  if (!options_.reprojection_anisotropic || r < 1e-12) return a;
+  const double ca = along / r, sa = across / r;
+  return 1.0 / std::sqrt(ca * ca / (a * a) + sa * sa / (c * c));
 }
 
 void DynamicFilter::testEpipolar(const std::vector<FilterFeature>& in, const std::vector<std::size_t>& stat,
@@ -341,6 +398,7 @@ void DynamicFilter::testEpipolar(const std::vector<FilterFeature>& in, const std
     }
   }
   r.model = MotionModel::kEpipolar;
+  r.R_c1_c0 = R;
   Eigen::Matrix3d Kinv;
   Kinv << 1.0 / fx_, 0, -cx_ / fx_, 0, 1.0 / fy_, -cy_ / fy_, 0, 0, 1;
   r.F = Kinv.transpose() * E * Kinv;
@@ -356,7 +414,7 @@ void DynamicFilter::testEpipolar(const std::vector<FilterFeature>& in, const std
     d.epipolar_limit_px = options_.epipolar_threshold_px * scale;
     d.epipolar_failed = d.epipolar_px > d.epipolar_limit_px;
 
-    if (r.pnp_ok) reprojectionTest(q, R, t, d);
+    if (r.pnp_ok && reprojectionTest(q, R, t, d)) d.epipolar_decides = !options_.reprojection_decides;
     if (d.motion_test == MotionTest::kNone && have_motion) {
       const Eigen::Vector3d b1 = q.xn_cur.homogeneous(), d0 = R * q.xn_prev.homogeneous();
       const double parallax = std::acos(std::clamp(b1.normalized().dot(d0.normalized()), -1.0, 1.0));

@@ -34,7 +34,17 @@
 //         from PnP-RANSAC on the static F-inliers with stereo points P0 (previous frame) and
 //         their current observations. A static candidate must reappear at
 //         x1_hat = pi(R P0 + t); r = f |x1 - x1_hat| (px). The allowance grows with the stereo
-//         depth noise: tau = reprojection_threshold_px + 2 |x1_hat(Z0 + sigma_Z) - x1_hat(Z0)|.
+//         depth noise, which moves x1_hat along the epipolar line only: with
+//         delta = |x1_hat(Z0 + sigma_Z) - x1_hat(Z0)| and tau = reprojection_threshold_px, r
+//         must lie inside the ellipse of semi-axes tau + 2 delta along that direction and
+//         max(tau, the epipolar limit) across it (reprojection_anisotropic; the recorded limit
+//         is the ellipse's radius in the direction of r). With the current stereo point P1 as
+//         well, the same test runs backwards (R^T (P1 - t) against x0) and the feature fails
+//         only if both directions do (reprojection_both_ways): the two stereo points are
+//         independent, so one wrong disparity fails one direction, a mover both. Where this
+//         test ran it decides alone (reprojection_decides): the epipolar distance is the
+//         across-line part of the same hypothesis, and near static points (large parallax)
+//         have across-line errors that its parallax-blind limit does not model.
 //       - without a stereo point (or no PnP), the F-consistent cheirality test: decompose
 //         E into (R, t) (or take the PnP motion) and triangulate Z1 x1 = Z0 R x0 + t; a static
 //         point has Z0 > 0 and Z1 > 0. Decided only where the parallax angle between x1 and
@@ -59,16 +69,19 @@
 //    setting: with
 //    noise_sigmas = k > 0, each limit is max(the fixed limit, k sigma), sigma the robust spread
 //    of the same residual over S on this baseline (epipolar: 1.4826 median |d|, a 1-D normal,
-//    and, per feature, k sigma_a |x1 - x0| with sigma_a = 1.4826 median(|d| / |x1 - x0|) over
-//    the static features with >= 5 px of flow: an error of the estimated motion direction
-//    turns the epipolar lines about the epipole, moving a point across its line in
-//    proportion to its flow, so near objects (a parked car) see more of it than the far
+//    and, per feature, k sigma_a p with p = |x1 - pi(R x0)| the parallax (the flow after the
+//    rotation; the flow itself in the zero-flow / homography models) and sigma_a = 1.4826
+//    median(|d| / p) over the static features with >= 5 px of it: an error of the estimated
+//    translation direction turns each epipolar line about pi(R x0), moving a point across its
+//    line in proportion to its parallax, so near objects (a parked car) see more of it than the far
 //    facades that dominate S; flow / reprojection: median |r| / 1.1774, the median of a 2-D
 //    normal's norm). S contains
 //    the undetected movers and bad tracks too, which the median ignores. combineBaseline()
 //    records that test in the decision (FeatureDecision::baseline) and makes a candidate that
 //    fails it kDynamic; features outside regions keep their two-frame class (a drifting
-//    background track is not worth a dropped feature).
+//    background track is not worth a dropped feature). The front-end also grows the RANSAC
+//    consensus thresholds of E, H and PnP by sqrt(n): with a fixed 1 px, PnP failed its
+//    inlier-ratio check on 10-frame baselines and left near cars to the epipolar test.
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -100,6 +113,11 @@ struct DynamicFilterOptions {
   int min_pnp = 10;                        ///< static stereo features needed for PnP
   double noise_sigmas = 0.0;               ///< > 0: every limit is at least this many robust
                                            ///< sigmas of the static set's residuals (step 4)
+  bool reprojection_decides = true;        ///< where the reprojection test ran, the epipolar
+                                           ///< distance is recorded but does not decide (3.)
+  bool reprojection_anisotropic = true;   ///< depth-noise allowance along the epipolar line only
+  bool reprojection_both_ways = true;      ///< also test the current stereo point moved back;
+                                           ///< dynamic only if both directions fail
 };
 
 enum class FeatureClass : uint8_t {
@@ -129,6 +147,8 @@ struct FilterFeature {
   uint8_t region = 0;                                  ///< mask label at the current pixel
   std::optional<Eigen::Vector3d> p_prev_c;             ///< stereo point, previous camera frame, m
   double depth_sigma_m = 0.0;                          ///< its depth standard deviation, m
+  std::optional<Eigen::Vector3d> p_cur_c;              ///< stereo point, current camera frame, m
+  double depth_sigma_cur_m = 0.0;                      ///< its depth standard deviation, m
 };
 
 /// The dual validation over a longer baseline (step 4), as recorded in a decision.
@@ -145,9 +165,8 @@ struct BaselineTest {
   /// distance of NEAR static points (large flow) grows with the error of the estimated motion
   /// direction, which the static set (mostly far, small flow) does not show in its spread; on
   /// the simulator it flagged 29 % of the parked-car features, the reprojection test 0.2 %.
-  bool failed() const {
-    return motion_failed || (epipolar_failed && motion_test != MotionTest::kReprojection);
-  }
+  bool epipolar_decides = true;  ///< false: the reprojection test ran and decides alone
+  bool failed() const { return motion_failed || (epipolar_failed && epipolar_decides); }
 };
 
 struct FeatureDecision {
@@ -160,12 +179,18 @@ struct FeatureDecision {
   double motion_px = kNaN;          ///< motion-consistency residual (flow / reprojection), px
   double motion_limit_px = kNaN;    ///< the threshold it was compared with, px
   double depth0_m = kNaN;           ///< cheirality: triangulated depth in the previous frame
+  /// Reprojection test: the residual's components along the depth direction (the epipolar
+  /// line) and across it, and the shift that one sigma of stereo depth causes, px.
+  double reprojection_along_px = kNaN, reprojection_across_px = kNaN, depth_shift_px = kNaN;
   MotionTest motion_test = MotionTest::kNone;
   bool epipolar_failed = false;
   bool motion_failed = false;
   BaselineTest baseline;            ///< the long-baseline test (frames 0: not run)
+  bool epipolar_decides = true;     ///< false: the reprojection test ran and decides alone
+  /// The two-frame tests failed (the epipolar one only where it decides).
+  bool twoFrameFailed() const { return motion_failed || (epipolar_failed && epipolar_decides); }
   /// Either test failed, on two frames or on the long baseline.
-  bool anyFailed() const { return epipolar_failed || motion_failed || baseline.failed(); }
+  bool anyFailed() const { return twoFrameFailed() || baseline.failed(); }
   /// e.g. "dynamic: epipolar 3.2 px > 1.0" or "kept candidate: epipolar 0.3, reprojection 0.8".
   std::string reason() const;
 };
@@ -182,6 +207,8 @@ struct FilterResult {
   Eigen::Matrix3d F = Eigen::Matrix3d::Zero();      ///< undistorted pixels, x1^T F x0 = 0
   Eigen::Matrix3d H = Eigen::Matrix3d::Identity();  ///< undistorted pixels, x1 ~ H x0
   Eigen::Isometry3d T_c1_c0 = Eigen::Isometry3d::Identity();  ///< PnP camera motion, m
+  Eigen::Matrix3d R_c1_c0 = Eigen::Matrix3d::Identity();      ///< rotation of the kEpipolar model
+                                                              ///< (PnP, else the decomposed E)
   std::vector<FeatureDecision> decisions;           ///< same order as the input
   int count(FeatureClass c) const;
 };
@@ -204,6 +231,8 @@ class DynamicFilter {
   /// untouched) without a usable stereo point.
   bool reprojectionTest(const FilterFeature& q, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
                         FeatureDecision& d) const;
+  /// The reprojection limit in the residual's direction: a along the epipolar line, c across.
+  double reprojectionLimit(double r, double along, double across, double a, double c) const;
   /// noise_sigmas > 0: raises the limits to k robust sigmas of S's residuals, reclassifies.
   void applyNoiseFloor(const std::vector<FilterFeature>& in, FilterResult& r) const;
 

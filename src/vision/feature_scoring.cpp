@@ -78,7 +78,7 @@ void DynamicScore::add(const FrameFeature& f, FeatureTruth t) {
     parked_kept += f.usable();
     parked_outside_region += f.region == 0;
     if (!f.usable()) {
-      if (f.decision.epipolar_failed) ++parked_epipolar_failed;
+      if (f.decision.epipolar_failed && f.decision.epipolar_decides) ++parked_epipolar_failed;
       else if (f.decision.motion_failed) ++parked_motion_failed;
       else ++parked_other;
     }

@@ -82,6 +82,7 @@ void Frontend::reset() {
   history_.clear();
   dynamic_age_.clear();
   moving_.clear();
+  track_label_.clear();
   last_mask_.release();
   R_ck_kf_.reset();
 }
@@ -167,6 +168,13 @@ FrontendFrame Frontend::process(const StereoFrame& frame, const cv::Mat& mask,
     f.id = t.id;
     f.xn_cur = t.xn;
     f.region = labelAt(out.mask, t.px);
+    if (options_.labels_by_track && !fresh) {
+      if (const auto it = track_label_.find(t.id); it != track_label_.end()) f.region = it->second;
+    }
+    if (i < matches.size() && matches[i].valid) {
+      f.p_cur_c = matches[i].p_c0;
+      f.depth_sigma_cur_m = matches[i].depth_sigma_m;
+    }
     if (const auto it = prev_.find(t.id); it != prev_.end() && t.length > 1) {
       f.has_prev = true;
       f.xn_prev = left_.pixelToNormalized({t.prev_px.x, t.prev_px.y});
@@ -222,7 +230,7 @@ FrontendFrame Frontend::process(const StereoFrame& frame, const cv::Mat& mask,
       }
       if (age <= options_.dynamic_hold_frames) next_age[t.id] = age;
     }
-    if (d.epipolar_failed || d.motion_failed || (o.region && d.baseline.failed()) || o.held)
+    if (d.twoFrameFailed() || (o.region && d.baseline.failed()) || o.held)
       next_moving.insert(t.id);
     const bool gone = (options_.drop_outliers && o.decision.cls == FeatureClass::kOutlier) ||
                       (options_.drop_dynamic && o.decision.cls == FeatureClass::kDynamic);
@@ -236,7 +244,11 @@ FrontendFrame Frontend::process(const StereoFrame& frame, const cv::Mat& mask,
     history_.push_back(std::move(next_hist));
     while (static_cast<int>(history_.size()) > options_.baseline_frames) history_.pop_front();
   }
-  if (fresh) propagator_.reset(out.mask, anchors);
+  if (fresh) {
+    propagator_.reset(out.mask, anchors);
+    track_label_.clear();
+    for (std::size_t i = 0; i < tracks.size(); ++i) track_label_[tracks[i].id] = in[i].region;
+  }
   last_mask_ = out.mask;
   tracker_.drop(drop);
   prev_ = std::move(next_prev);
@@ -273,6 +285,8 @@ void Frontend::testBaseline(const std::vector<FilterFeature>& in, std::vector<Fe
       far[i].id = in[i].id;
       far[i].xn_cur = in[i].xn_cur;
       far[i].region = in[i].region;
+      far[i].p_cur_c = in[i].p_cur_c;
+      far[i].depth_sigma_cur_m = in[i].depth_sigma_cur_m;
       if (!in[i].has_prev) continue;
       const auto it = h.find(in[i].id);
       if (it == h.end()) continue;
@@ -290,6 +304,7 @@ void Frontend::testBaseline(const std::vector<FilterFeature>& in, std::vector<Fe
     fo.epipolar_threshold_px *= g;
     fo.reprojection_threshold_px *= g;
     fo.motion_threshold_px *= g;
+    fo.ransac_threshold_px *= g;  // the consensus of E, H and PnP over the same noise
     const FilterResult fr = DynamicFilter(left_, fo).apply(far);
     for (std::size_t i = 0; i < in.size(); ++i)
       if (age[i] == a) combineBaseline(decisions[i], fr.decisions[i], fr.model, a);

@@ -9,7 +9,9 @@
 //  4. the dynamic-object mask        the caller's mask for this frame if given; else, on a
 //                                    keyframe, the MaskProvider's (the detector, run
 //                                    synchronously in sequential mode); else the last mask
-//                                    carried on by MaskPropagator;
+//                                    carried on by MaskPropagator, whose labels only tracks
+//                                    born since the last fresh mask take: older tracks keep
+//                                    the label they had on it (labels_by_track);
 //  5. StereoMatcher                  left->right KLT, rectified-epipolar check, depth;
 //  6. DynamicFilter                  mask candidates + epipolar + motion consistency, using
 //                                    last frame's stereo points for the metric motion test;
@@ -66,11 +68,14 @@ struct FrontendOptions {
   int dynamic_hold_frames = 10;   ///< a confirmed-dynamic track stays dynamic this many
                                   ///< frames while still inside a region (a walker's planted
                                   ///< foot, a car pausing), frames
-  int baseline_frames = 5;        ///< long-baseline test over up to this many frames (a track
+  int baseline_frames = 10;       ///< long-baseline test over up to this many frames (a track
                                   ///< of age a in [2, baseline_frames] uses its observation a
                                   ///< frames back); < 2: two-frame tests only
   double baseline_noise_sigmas = 3.0;  ///< its limits: at least this many robust sigmas of
                                        ///< the static set's residuals on that baseline
+  bool labels_by_track = true;    ///< between masks, a track seen on the last fresh mask keeps
+                                  ///< the label it had there (its own measured motion carries
+                                  ///< it); only tracks born since read the propagated mask
 };
 
 enum class MaskSource : uint8_t { kNone, kGiven, kProvider, kPropagated };
@@ -170,6 +175,7 @@ class Frontend {
   std::unordered_map<uint64_t, PrevObs> prev_;
   std::unordered_map<uint64_t, int> dynamic_age_;  ///< frames since last confirmed dynamic
   std::unordered_set<uint64_t> moving_;             ///< ids whose last test found motion
+  std::unordered_map<uint64_t, uint8_t> track_label_;  ///< label of each track on the last fresh mask
   cv::Mat last_mask_;
   std::optional<Eigen::Matrix3d> R_ck_kf_;          ///< gyro rotation since the keyframe
 };

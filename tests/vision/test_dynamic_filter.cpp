@@ -186,6 +186,7 @@ TEST(DynamicFilter, CombineBaselineRecordsAndDecides) {
   far.motion_failed = true;
   far.epipolar_px = 0.4;
   far.epipolar_limit_px = 1.0;
+  far.epipolar_decides = false;  // as DynamicFilter records it where the reprojection test ran
   FeatureDecision d = near;
   combineBaseline(d, far, MotionModel::kEpipolar, 5);
   EXPECT_EQ(d.cls, FeatureClass::kDynamic);
@@ -203,6 +204,7 @@ TEST(DynamicFilter, CombineBaselineRecordsAndDecides) {
   EXPECT_TRUE(d.baseline.epipolar_failed);
   // Without one (mono) it decides.
   far.motion_test = MotionTest::kCheirality;
+  far.epipolar_decides = true;
   d = near;
   combineBaseline(d, far, MotionModel::kEpipolar, 5);
   EXPECT_EQ(d.cls, FeatureClass::kDynamic);
@@ -218,4 +220,96 @@ TEST(DynamicFilter, CombineBaselineRecordsAndDecides) {
   far.cls = FeatureClass::kCandidateKept;
   combineBaseline(d, far, MotionModel::kEpipolar, 5);
   EXPECT_EQ(d.cls, FeatureClass::kCandidateKept);
+}
+
+namespace {
+// Features with stereo points in both frames: n points in a box, moving by v (previous
+// camera frame) while the camera moves by T; prev_depth_scale multiplies the previous depth
+// (a wrong stereo match).
+void addBothStereo(Scene& s, int n, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen::Isometry3d& T,
+                   uint8_t region, const Eigen::Vector3d& v, double prev_depth_scale = 1.0) {
+  std::uniform_real_distribution<double> ux(lo.x(), hi.x()), uy(lo.y(), hi.y()), uz(lo.z(), hi.z());
+  std::normal_distribution<double> unit(0.0, 1.0);
+  auto sigma = [](double z) { return z * z * 0.3 / (460 * 0.5); };
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d p0(ux(s.rng), uy(s.rng), uz(s.rng)), p1 = T * (p0 + v);
+    FilterFeature f;
+    f.id = s.features.size();
+    f.has_prev = true;
+    f.region = region;
+    f.xn_prev = s.observe(p0);
+    f.xn_cur = s.observe(p1);
+    f.depth_sigma_m = sigma(p0.z());
+    f.p_prev_c = p0 * (prev_depth_scale + unit(s.rng) * f.depth_sigma_m / p0.z());
+    f.depth_sigma_cur_m = sigma(p1.z());
+    f.p_cur_c = p1 * (1.0 + unit(s.rng) * f.depth_sigma_cur_m / p1.z());
+    s.features.push_back(f);
+  }
+}
+}  // namespace
+
+TEST(DynamicFilter, ReprojectionBothWaysForgivesOneBadDisparity) {
+  // A parked car whose previous stereo depths are all 30 % too far (a wrong stereo match on
+  // each): the forward test fails, the current stereo points moved back pass. A car driving in
+  // the next lane at our speed fails both directions.
+  Scene s;
+  const Eigen::Isometry3d T = forwardMotion();
+  addBothStereo(s, 150, {-12, -3, 6}, {12, 1.5, 40}, T, 0, Eigen::Vector3d::Zero());
+  addBothStereo(s, 20, {2, 0, 9}, {4, 1.5, 12}, T, 1, Eigen::Vector3d::Zero(), 1.3);  // parked [150,170)
+  addBothStereo(s, 20, {2.5, 0, 10}, {4, 1.5, 14}, T, 2, {0.05, 0.0, 1.0});           // along the lines [170,190)
+  DynamicFilterOptions one_way;
+  one_way.reprojection_both_ways = false;
+  const FilterResult r1 = DynamicFilter(kCam, one_way).apply(s.features);
+  const FilterResult r2 = DynamicFilter(kCam).apply(s.features);
+  ASSERT_EQ(r2.model, MotionModel::kEpipolar);
+  ASSERT_TRUE(r2.pnp_ok);
+  EXPECT_LE(countIf(r1, 150, 170, FeatureClass::kCandidateKept), 10);  // the bad depths fail forward
+  EXPECT_EQ(countIf(r2, 150, 170, FeatureClass::kCandidateKept), 20);
+  EXPECT_EQ(countIf(r2, 170, 190, FeatureClass::kDynamic), 20);
+  EXPECT_GE(countIf(r2, 0, 150, FeatureClass::kStatic), 145);
+}
+
+TEST(DynamicFilter, DepthAllowanceOnlyAlongTheEpipolarLine) {
+  // A long baseline (4 m forward) and far objects (45-55 m, 12-20 m to the left) seen with a
+  // short stereo baseline (0.11 m: depth sigma ~30 %): one sigma of depth shifts the prediction
+  // by ~3 px ALONG the epipolar line. A pedestrian crossing by 0.5 m (5 px, across the line)
+  // stays inside the isotropic allowance (2 px + 2 shifts) and, where the reprojection test
+  // decides, would be kept; the anisotropic one allows the depth noise along the line only.
+  Scene s;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(1.0 * M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  T.translation() = -T.linear() * Eigen::Vector3d(0.0, 0.0, 4.0);
+  s.add(150, {-12, -3, 6}, {12, 1.5, 30}, T, 0, Eigen::Vector3d::Zero());
+  auto addFar = [&](uint8_t region, const Eigen::Vector3d& v) {
+    std::uniform_real_distribution<double> ux(-20, -12), uy(0, 1.5), uz(45, 55);
+    std::normal_distribution<double> unit(0.0, 1.0);
+    for (int i = 0; i < 20; ++i) {
+      const Eigen::Vector3d p0(ux(s.rng), uy(s.rng), uz(s.rng));
+      FilterFeature f;
+      f.id = s.features.size();
+      f.has_prev = true;
+      f.region = region;
+      f.xn_prev = s.observe(p0);
+      f.xn_cur = s.observe(T * (p0 + v));
+      f.depth_sigma_m = p0.z() * p0.z() * 0.3 / (460 * 0.11);
+      f.p_prev_c = p0 * (1.0 + 0.5 * unit(s.rng) * f.depth_sigma_m / p0.z());
+      s.features.push_back(f);
+    }
+  };
+  addFar(1, {0.0, 0.5, 0.0});          // crossing far away [150,170)
+  addFar(2, Eigen::Vector3d::Zero());  // standing far away [170,190)
+  DynamicFilterOptions iso;
+  iso.reprojection_anisotropic = false;
+  const FilterResult ri = DynamicFilter(kCam, iso).apply(s.features);
+  const FilterResult ra = DynamicFilter(kCam).apply(s.features);
+  ASSERT_EQ(ra.model, MotionModel::kEpipolar);
+  ASSERT_TRUE(ra.pnp_ok);
+  EXPECT_LE(countIf(ri, 150, 170, FeatureClass::kDynamic), 10);
+  EXPECT_GE(countIf(ra, 150, 170, FeatureClass::kDynamic), 18);
+  EXPECT_GE(countIf(ra, 170, 190, FeatureClass::kCandidateKept), 19);
+  for (std::size_t i = 150; i < 170; ++i) {
+    const FeatureDecision& d = ra.decisions[i];
+    EXPECT_EQ(d.motion_test, MotionTest::kReprojection);
+    EXPECT_GT(d.depth_shift_px, 1.5) << d.reason();
+  }
 }

@@ -222,3 +222,48 @@ TEST(Frontend, LongBaselineCatchesASlowMover) {
   EXPECT_GE(five.a_dynamic, five.a_obs * 9 / 10);
   EXPECT_EQ(five.b_kept, five.b_obs);  // the standing object keeps every feature
 }
+
+TEST(Frontend, TracksKeepTheirLabelBetweenMasks) {
+  // Between keyframes the propagated region (dilated, fitted) also covers background just
+  // ahead of the moving object. A background track that was outside the region on the mask's
+  // frame keeps label 0 (labels_by_track); the object's own tracks keep theirs.
+  auto run = [](bool by_track, int& bg_in_region, int& obj_labelled, int& obj_obs) {
+    FrontendOptions o;
+    o.keyframe.max_interval_s = 0.3;  // keyframes 0, 3, 6 by time
+    o.tracker.max_features = 400;
+    o.tracker.min_distance_px = 5;
+    o.labels_by_track = by_track;
+    Frontend fe(kCam, std::nullopt, Eigen::Isometry3d::Identity(), o);
+    fe.setMaskProvider([&](const StereoFrame& f) -> std::optional<cv::Mat> {
+      cv::Mat m(f.left.size(), CV_8U, cv::Scalar(0));
+      m(cv::Rect(60 + 3 * static_cast<int>(f.index), 90, 60, 60)).setTo(1);
+      return m;
+    });
+    bg_in_region = obj_labelled = obj_obs = 0;
+    for (int i = 0; i < 9; ++i) {
+      cv::Rect box;
+      const FrontendFrame out = fe.process(sceneFrame(i, &box));
+      if (out.mask_source != MaskSource::kPropagated) continue;
+      const cv::Rect inner(box.x + 3, box.y + 3, box.width - 6, box.height - 6);
+      const cv::Rect outer(box.x - 12, box.y - 12, box.width + 24, box.height + 24);
+      for (const FrameFeature& ft : out.features) {
+        if (ft.track_length < 3) continue;  // seen on the last mask frame or before
+        if (inner.contains(ft.px_left)) {
+          ++obj_obs;
+          obj_labelled += ft.region != 0;
+        } else if (!box.contains(ft.px_left) && outer.contains(ft.px_left)) {
+          bg_in_region += ft.region != 0;
+        }
+      }
+    }
+  };
+  int bg_track = 0, obj_track = 0, n_track = 0, bg_warp = 0, obj_warp = 0, n_warp = 0;
+  run(true, bg_track, obj_track, n_track);
+  run(false, bg_warp, obj_warp, n_warp);
+  std::printf("background tracks in a region: %d by track, %d by the propagated mask; object %d/%d, %d/%d\n",
+              bg_track, bg_warp, obj_track, n_track, obj_warp, n_warp);
+  EXPECT_GT(bg_warp, 0);  // the propagated mask does cover background next to the object
+  EXPECT_LE(bg_track, bg_warp / 5);  // (measured 1 vs 18: a corner on the outline, dragged)
+  EXPECT_GT(n_track, 10);
+  EXPECT_EQ(obj_track, n_track);
+}
