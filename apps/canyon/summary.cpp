@@ -13,10 +13,11 @@ double pct(std::size_t a, std::size_t b) { return b ? 100.0 * static_cast<double
 }  // namespace
 
 std::string summaryLine(const std::string& command, const std::string& mode, const pipeline::RunStats& st) {
+  const std::string restarts = st.window_restarts ? fmt::format(", {} window restarts", st.window_restarts) : "";
   return fmt::format("canyon {} --mode {}: {} epochs, {} solutions ({:.1f}%), fix rate {:.1f}%, "
-                     "{} rejected observations, {} warnings, {:.2f} s",
+                     "{} rejected observations{}, {} warnings, {:.2f} s",
                      command, mode, st.epochs, st.solutions, pct(st.solutions, st.epochs),
-                     100.0 * st.fixRate(), st.rejected_obs, st.warnings, st.seconds);
+                     100.0 * st.fixRate(), st.rejected_obs, restarts, st.warnings, st.seconds);
 }
 
 void writeSummaryJson(const std::string& path, const pipeline::SolveConfig& cfg, const config::Registry& reg,
@@ -37,6 +38,7 @@ void writeSummaryJson(const std::string& path, const pipeline::SolveConfig& cfg,
     if (st.by_quality[q]) j.value(qualityName(static_cast<Quality>(q)), st.by_quality[q]);
   j.endObject();
   j.value("rejected_observations", st.rejected_obs).value("gated_fixes", st.gated_fixes);
+  j.value("window_restarts", st.window_restarts);
   j.value("warnings", st.warnings).value("seconds", st.seconds);
   j.endObject();
   std::ofstream f(path);

@@ -9,6 +9,7 @@
 
 #include "common/geodesy.h"
 #include "estimator/dd_factors.h"
+#include "estimator/innovation_gate.h"
 #include "estimator/marginalization.h"
 #include "estimator/motion_factors.h"
 #include "estimator/rtk_groups.h"
@@ -188,6 +189,7 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
     else if (!far_since_) far_since_ = ts;
     if (dt <= 0.0 || dt > opt_.max_gap_s || (far && ts - *far_since_ >= opt_.reset_after_s)) {
       far_since_.reset();
+      out.restarted = prev != nullptr;
       resetWindow();
       prev = nullptr;
       p0 = apriori;
@@ -206,9 +208,22 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
   EpochState& s = addState(ts, prev, dt, p0, predicted, apriori_vel);
   addDoppler(sd, s);
 
+  // rtk-ins: satellites whose code disagrees with the IMU prediction sit out this epoch (code and
+  // phase: an NLOS path delays both). The prediction's sigma is the last epoch's position sigma,
+  // floored for what the window does not model (wrong fixes, NLOS that got through).
+  std::set<SatId> gated;
+  if (predicted && opt_.innovation_gate_sigma > 0.0) {
+    const double sig_p = std::max(opt_.innovation_gate_floor_m, last_pos_sigma_m_);
+    gated = codeInnovationOutliers(
+        sd, p0,
+        [&](const SignalSd& x) { return std::sqrt(2.0 * cmp_.codeVariance(x.sat, x.band, x.el, x.cn0_dbhz)); }, sig_p,
+        opt_.innovation_gate_sigma);
+    out.rejected += static_cast<int>(gated.size());
+  }
   // Groups by system and band; the reference is the highest satellite.
   std::map<std::pair<int, char>, std::vector<const SignalSd*>> by_group;
   auto screen = [&](SatId sat) {
+    if (gated.count(sat)) return std::numeric_limits<double>::infinity();
     const auto it = screen_.find(sat);
     return it == screen_.end() ? 1.0 : std::max(1.0, it->second);
   };
@@ -315,10 +330,12 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
   if (out.valid && !far_from_spp && (out.pos - apriori).norm() > opt_.reset_distance_m) {
     out.valid = false;
     out.note = "window solution left the SPP fix: window reset";
+    out.restarted = true;
     resetWindow();
     return out;
   }
   if (out.valid) resolve(out, phase_groups);
+  last_pos_sigma_m_ = out.valid ? std::sqrt(std::max(0.0, out.pos_cov.trace())) : 1e9;
   if (s.inertial) {
     finishInertial(out, s);  // may reset the window
     return out;

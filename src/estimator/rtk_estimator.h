@@ -41,6 +41,8 @@ struct RtkOptions {
   double max_age_s = 30.0;           ///< oldest usable base epoch
   double amb_prior_sigma_m = 30.0;   ///< initial prior of a new ambiguity, m
   double outlier_sigma = 4.0;        ///< reject DD residuals beyond this many sigma
+  double innovation_gate_sigma = 4.0;  ///< rtk-ins: code innovation gate against the IMU prediction, 0 off
+  double innovation_gate_floor_m = 1.0;  ///< least prediction sigma in that gate, m
   int max_outlier_rounds = 4;
   double ratio_threshold = 3.0;      ///< LAMBDA ratio test
   double min_success_rate = 0.99;    ///< bootstrapped success rate of the fixed subset
@@ -72,6 +74,7 @@ struct RtkEpochResult {
   int num_sats = 0;
   double age_s = 0.0;
   int rejected = 0;  ///< DD observations rejected as outliers
+  bool restarted = false;  ///< the window restarted at this epoch (gap, divergence, far from SPP)
   bool has_attitude = false;  ///< inertial states
   Eigen::Quaterniond q_w_b = Eigen::Quaterniond::Identity();  ///< body -> ENU at the inertial origin
   std::string note;
@@ -141,7 +144,8 @@ class RtkEstimator {
   std::unique_ptr<InertialModel> ins_;
   DenseWindowSolver dense_;
   bool information_fresh_ = false;
-  std::optional<GpsTime> far_since_;  ///< first epoch of the current run of far SPP fixes  ///< dense_.information() is at the window's current state
+  std::optional<GpsTime> far_since_;
+  double last_pos_sigma_m_ = 1e9;     ///< position sigma of the last epoch's solution  ///< first epoch of the current run of far SPP fixes  ///< dense_.information() is at the window's current state
   gnss::CmpTracker cmp_;
   std::map<std::pair<gnss::SatId, char>, ArcState> arcs_;
   gnss::CycleSlipDetector rover_slips_, base_slips_;

@@ -121,6 +121,7 @@ void RtkEstimator::finishInertial(RtkEpochResult& out, EpochState& s) {
   if (ins_->diverged(s)) {
     out.valid = false;
     out.note = "inertial solution diverged: window reset";
+    out.restarted = true;
     resetWindow();
     return;
   }

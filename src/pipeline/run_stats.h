@@ -12,6 +12,7 @@ struct RunStats {
   std::size_t rejected_obs = 0;    ///< observations excluded (masks, RAIM, outliers)
   std::size_t warnings = 0;        ///< input warnings
   std::size_t gated_fixes = 0;     ///< spp: fixes the Doppler filter rejected (position coasted)
+  std::size_t window_restarts = 0; ///< rtk modes: sliding-window restarts (gaps, divergence, SPP disagreement)
   double seconds = 0.0;            ///< wall time of the whole run
 
   double fixRate() const {

@@ -77,6 +77,8 @@ void SolveConfig::bind(config::Registry& r) {
   r.add("rtk.reset_after_s", rtk.reset_after_s, "s", "...for this long restarts the window");
   r.add("rtk.max_age_s", rtk.max_age_s, "s", "oldest usable base epoch");
   r.add("rtk.outlier_sigma", rtk.outlier_sigma, "", "reject DD residuals beyond this many sigma");
+  r.add("rtk.innovation_gate_sigma", rtk.innovation_gate_sigma, "", "rtk-ins: drop satellites whose code disagrees with the IMU prediction by this many sigma (0 off)");
+  r.add("rtk.innovation_gate_floor_m", rtk.innovation_gate_floor_m, "m", "least prediction sigma in the innovation gate");
   r.add("rtk.max_outlier_rounds", rtk.max_outlier_rounds, "", "DD observations rejected per epoch at most (one per re-solve)");
   r.add("rtk.ratio_threshold", rtk.ratio_threshold, "", "ambiguity ratio test threshold");
   r.add("rtk.min_success_rate", rtk.min_success_rate, "", "bootstrapped success rate of a fixed subset");
