@@ -10,6 +10,8 @@
 //       [--no-track-labels] [--epipolar-decides] [--forward-only] [--isotropic]
 //                                            (switch off labels_by_track, reprojection_decides,
 //                                             reprojection_both_ways, reprojection_anisotropic)
+//       [--object-test] [--object-min-z Z] [--object-min-features N]
+//                                            (DynamicFilterOptions::object_test, object_min_z, _min_features)
 //       [--dump FILE]                        (one CSV row per observation: truth, distance to
 //                                             the nearest other label, class, both tests)
 //
@@ -49,6 +51,9 @@ struct Args {
   double sigmas = -1, sigmas2 = -1;
   bool track_labels = true, reprojection_decides = true, both_ways = true, anisotropic = true;
   std::string dump;  // per-observation CSV for analysis
+  bool object_test = false;
+  double object_min_z = -1;
+  int object_min_features = -1;
 };
 
 // Chebyshev distance from px to the nearest pixel of another label id (max_r + 1 if none).
@@ -115,6 +120,9 @@ int main(int argc, char** argv) {
     else if (k == "--epipolar-decides") a.reprojection_decides = false;
     else if (k == "--forward-only") a.both_ways = false;
     else if (k == "--isotropic") a.anisotropic = false;
+    else if (k == "--object-test") a.object_test = true;
+    else if (k == "--object-min-z") a.object_min_z = std::stod(val());
+    else if (k == "--object-min-features") a.object_min_features = std::stoi(val());
     else if (!k.starts_with("--") && a.dir.empty()) a.dir = k;
     else {
       std::fprintf(stderr, "unknown argument %s\n", k.c_str());
@@ -138,6 +146,9 @@ int main(int argc, char** argv) {
     fo.filter.reprojection_decides = a.reprojection_decides;
     fo.filter.reprojection_both_ways = a.both_ways;
     fo.filter.reprojection_anisotropic = a.anisotropic;
+    fo.filter.object_test = a.object_test;
+    if (a.object_min_z >= 0) fo.filter.object_min_z = a.object_min_z;
+    if (a.object_min_features >= 0) fo.filter.object_min_features = a.object_min_features;
     Frontend fe = Frontend::fromCalibrationFile(a.dir + "/calib.yaml", fo);
 
     std::unique_ptr<Detector> det;
@@ -185,7 +196,7 @@ int main(int argc, char** argv) {
     FILE* dump = a.dump.empty() ? nullptr : std::fopen(a.dump.c_str(), "w");
     if (dump)
       std::fprintf(dump, "frame,id,truth,obj,edge,cls,held,region,src,model,len,flow,has_pt,depth,epi,epi_lim,epi_f,mtest,mot,mot_lim,"
-                         "mot_f,bframes,bmodel,bepi,bepi_lim,bepi_f,bmtest,bmot,bmot_lim,bmot_f\n");
+                         "mot_f,bframes,bmodel,bepi,bepi_lim,bepi_f,bmtest,bmot,bmot_lim,bmot_f,obj_z,obj_f\n");
     while (auto f = src.next()) {
       if (a.frames > 0 && frames >= a.frames) break;
       const cv::Mat mask = det && a.every_frame ? runDetector(*f) : cv::Mat();
@@ -208,7 +219,7 @@ int main(int argc, char** argv) {
           const int v = std::clamp(static_cast<int>(std::lround(ft.px_left.y)), 0, label.rows - 1);
           const FeatureDecision& d = ft.decision;
           const BaselineTest& b = d.baseline;
-          std::fprintf(dump, "%ld,%llu,%s,%u,%d,%s,%d,%d,%s,%s,%d,%.3f,%d,%.2f,%.3f,%.3f,%d,%d,%.3f,%.3f,%d,%d,%s,%.3f,%.3f,%d,%d,%.3f,%.3f,%d\n",
+          std::fprintf(dump, "%ld,%llu,%s,%u,%d,%s,%d,%d,%s,%s,%d,%.3f,%d,%.2f,%.3f,%.3f,%d,%d,%.3f,%.3f,%d,%d,%s,%.3f,%.3f,%d,%d,%.3f,%.3f,%d,%.3f,%d\n",
                        frames, static_cast<unsigned long long>(ft.id), toString(t0), label.at<uint16_t>(v, u),
                        edgeDistance(label, ft.px_left, 12), toString(ft.cls()), ft.held ? 1 : 0, ft.region,
                        toString(out.mask_source), toString(out.model), ft.track_length,
@@ -216,7 +227,7 @@ int main(int argc, char** argv) {
                        d.epipolar_limit_px, d.epipolar_failed && d.epipolar_decides ? 1 : 0, static_cast<int>(d.motion_test), d.motion_px,
                        d.motion_limit_px, d.motion_failed ? 1 : 0, b.frames, toString(b.model), b.epipolar_px,
                        b.epipolar_limit_px, b.epipolar_failed && b.epipolar_decides ? 1 : 0, static_cast<int>(b.motion_test), b.motion_px,
-                       b.motion_limit_px, b.motion_failed ? 1 : 0);
+                       b.motion_limit_px, b.motion_failed ? 1 : 0, d.object_z, d.object_failed ? 1 : 0);
         }
         long* m = by_model[static_cast<int>(out.model)];
         if (t == FeatureTruth::kParked) ++m[0], m[1] += !ft.usable();

@@ -78,6 +78,7 @@ std::string FeatureDecision::reason() const {
       s += fmt::format("{} {} {:.2f} px, limit {:.2f}{}", std::isnan(baseline.epipolar_px) ? ":" : ",", btest,
                        baseline.motion_px, baseline.motion_limit_px, baseline.motion_failed ? " (failed)" : "");
   }
+  if (object_failed) s += fmt::format("; object test failed (pooled |z| {:.2f})", object_z);
   return s;
 }
 
@@ -94,6 +95,21 @@ Eigen::Vector2d DynamicFilter::toPx(const Eigen::Vector2d& xn) const {
 }
 
 namespace {
+/// d.motion_z from the signed residual and the limit ellipse.
+void setZ(FeatureDecision& d, bool anisotropic) {
+  const Eigen::Vector2d& v = d.motion_vec_px;
+  if (!v.allFinite() || !(d.limit_along_px > 0) || !(d.limit_across_px > 0)) {
+    d.motion_z = Eigen::Vector2d::Constant(FeatureDecision::kNaN);
+    return;
+  }
+  if (!anisotropic || d.along_dir.squaredNorm() < 0.5) {
+    d.motion_z = v / (anisotropic ? d.limit_along_px : d.motion_limit_px);
+    return;
+  }
+  const Eigen::Vector2d u = d.along_dir, w(-u.y(), u.x());
+  d.motion_z = (v.dot(u) / d.limit_along_px) * u + (v.dot(w) / d.limit_across_px) * w;
+}
+
 void classify(FeatureDecision& d) {
   const bool failed = d.twoFrameFailed();
   if (d.region) d.cls = failed ? FeatureClass::kDynamic : FeatureClass::kCandidateKept;
@@ -205,10 +221,14 @@ void DynamicFilter::applyNoiseFloor(const std::vector<FilterFeature>& in, Filter
         const double c = std::max(tau, std::isfinite(d.epipolar_limit_px) ? d.epipolar_limit_px : 0.0);
         d.motion_limit_px = reprojectionLimit(d.motion_px, d.reprojection_along_px, d.reprojection_across_px,
                                               tau + 2.0 * d.depth_shift_px, c);
+        d.limit_along_px = tau + 2.0 * d.depth_shift_px;
+        d.limit_across_px = c;
       } else {
         d.motion_limit_px += inc;
+        d.limit_along_px = d.limit_across_px = d.motion_limit_px;
       }
       d.motion_failed = d.motion_px > d.motion_limit_px;
+      setZ(d, options_.reprojection_anisotropic || d.motion_test == MotionTest::kFlow);
     }
     if (d.cls != FeatureClass::kNew && d.cls != FeatureClass::kUnverified) classify(d);
   }
@@ -229,9 +249,58 @@ void combineBaseline(FeatureDecision& d, const FeatureDecision& far, MotionModel
   b.epipolar_failed = far.epipolar_failed;
   b.motion_failed = far.motion_failed;
   b.epipolar_decides = far.epipolar_decides;
+  b.motion_z = far.motion_z;
   if (!d.region) return;
   if (d.cls == FeatureClass::kUnverified) d.cls = far.cls;
   else if (d.cls == FeatureClass::kCandidateKept && b.failed()) d.cls = FeatureClass::kDynamic;
+}
+
+void objectLevelTest(std::vector<FeatureDecision>& decisions, const DynamicFilterOptions& o) {
+  if (!o.object_test) return;
+  // The residual each feature is judged by: the long-baseline one where it ran.
+  auto zOf = [](const FeatureDecision& d) -> Eigen::Vector2d {
+    if (d.baseline.frames > 0 && d.baseline.motion_z.allFinite()) return d.baseline.motion_z;
+    return d.motion_z;
+  };
+  std::vector<double> comp;
+  for (const FeatureDecision& d : decisions) {
+    if (d.region || (d.cls != FeatureClass::kStatic && d.cls != FeatureClass::kOutlier)) continue;
+    const Eigen::Vector2d z = zOf(d);
+    if (!z.allFinite()) continue;
+    comp.push_back(std::abs(z.x()) * o.outlier_threshold_scale);
+    comp.push_back(std::abs(z.y()) * o.outlier_threshold_scale);
+  }
+  const double sigma_z =
+      comp.size() >= 2u * static_cast<std::size_t>(o.min_static) ? 1.4826 * quantile(comp, 0.5) : 1.0 / 3.0;
+  std::vector<std::vector<std::size_t>> by_region(256);
+  for (std::size_t i = 0; i < decisions.size(); ++i) {
+    const FeatureDecision& d = decisions[i];
+    if (!d.region || (d.cls != FeatureClass::kCandidateKept && d.cls != FeatureClass::kDynamic)) continue;
+    if (zOf(d).allFinite()) by_region[d.region].push_back(i);
+  }
+  for (const auto& idx : by_region) {
+    const int n = static_cast<int>(idx.size());
+    if (n < std::max(1, o.object_min_features)) continue;
+    std::vector<double> zx, zy;
+    for (std::size_t i : idx) {
+      const Eigen::Vector2d z = zOf(decisions[i]);
+      zx.push_back(z.x());
+      zy.push_back(z.y());
+    }
+    const Eigen::Vector2d m(quantile(zx, 0.5), quantile(zy, 0.5));
+    const double mz = m.norm();
+    for (std::size_t i : idx) decisions[i].object_z = mz;
+    if (mz < o.object_min_z || mz * std::sqrt(static_cast<double>(n)) / (1.2533 * sigma_z) <= o.object_chi) continue;
+    int agree = 0;
+    for (std::size_t i : idx) agree += zOf(decisions[i]).dot(m) > 0.0 ? 1 : 0;
+    if (agree < o.object_agreement * n) continue;
+    for (std::size_t i : idx) {
+      FeatureDecision& d = decisions[i];
+      if (zOf(d).dot(m) <= 0.0) continue;
+      d.object_failed = true;
+      d.cls = FeatureClass::kDynamic;
+    }
+  }
 }
 
 void DynamicFilter::testFlow(const std::vector<FilterFeature>& in, FilterResult& r) const {
@@ -239,9 +308,13 @@ void DynamicFilter::testFlow(const std::vector<FilterFeature>& in, FilterResult&
     if (!in[i].has_prev) continue;
     FeatureDecision& d = r.decisions[i];
     d.motion_test = MotionTest::kFlow;
-    d.motion_px = (applyH(r.H, toPx(in[i].xn_prev)) - toPx(in[i].xn_cur)).norm();
+    d.motion_vec_px = toPx(in[i].xn_cur) - applyH(r.H, toPx(in[i].xn_prev));
+    d.motion_px = d.motion_vec_px.norm();
     d.motion_limit_px = options_.motion_threshold_px * (d.region ? 1.0 : options_.outlier_threshold_scale);
+    d.limit_along_px = d.limit_across_px = d.motion_limit_px;
+    d.along_dir.setZero();
     d.motion_failed = d.motion_px > d.motion_limit_px;
+    setZ(d, true);
     classify(d);
   }
 }
@@ -288,7 +361,8 @@ bool DynamicFilter::reprojectionTest(const FilterFeature& q, const Eigen::Matrix
   // by (Rab, tab), and its limit: the fixed part plus twice the shift that one sigma of P's
   // stereo depth causes (the same ray one sigma deeper).
   struct Res {
-    double r = 0, along = 0, across = 0, delta = 0, limit = 0;
+    double r = 0, along = 0, across = 0, delta = 0, limit = 0, a = 0, c = 0;
+    Eigen::Vector2d rv = Eigen::Vector2d::Zero(), dir = Eigen::Vector2d::Zero();
   };
   auto test = [&](const Eigen::Vector3d& P, double sigma, const Eigen::Matrix3d& Rab, const Eigen::Vector3d& tab,
                   const Eigen::Vector2d& x_obs, Res& o) {
@@ -303,7 +377,11 @@ bool DynamicFilter::reprojectionTest(const FilterFeature& q, const Eigen::Matrix
     o.along = o.delta > 1e-9 ? std::abs(rv.dot(dv)) / o.delta : o.r;
     o.across = std::sqrt(std::max(0.0, o.r * o.r - o.along * o.along));
     const double tau = options_.reprojection_threshold_px * scale;
-    o.limit = reprojectionLimit(o.r, o.along, o.across, tau + 2.0 * o.delta, std::max(tau, d.epipolar_limit_px));
+    o.a = tau + 2.0 * o.delta;
+    o.c = std::max(tau, d.epipolar_limit_px);
+    o.limit = reprojectionLimit(o.r, o.along, o.across, o.a, o.c);
+    o.rv = rv;
+    o.dir = o.delta > 1e-9 ? Eigen::Vector2d(dv / o.delta) : Eigen::Vector2d::Zero();
     return true;
   };
   Res f, b;
@@ -322,6 +400,12 @@ bool DynamicFilter::reprojectionTest(const FilterFeature& q, const Eigen::Matrix
   d.reprojection_across_px = u.across;
   d.depth_shift_px = u.delta;
   d.motion_failed = d.motion_px > d.motion_limit_px;
+  // Backward residuals (old frame) of a mover point the other way: flip to the forward sense.
+  d.motion_vec_px = &u == &f ? u.rv : Eigen::Vector2d(-u.rv);
+  d.along_dir = u.dir;
+  d.limit_along_px = u.a;
+  d.limit_across_px = u.c;
+  setZ(d, options_.reprojection_anisotropic);
   return true;
 }
 

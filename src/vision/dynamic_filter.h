@@ -118,6 +118,15 @@ struct DynamicFilterOptions {
   bool reprojection_anisotropic = true;   ///< depth-noise allowance along the epipolar line only
   bool reprojection_both_ways = true;      ///< also test the current stereo point moved back;
                                            ///< dynamic only if both directions fail
+  // Object-level test (step 5, objectLevelTest()); used by the front-end after step 4.
+  bool object_test = false;                ///< pool the residuals of one region (one object)
+  int object_min_features = 6;             ///< tested candidates a region needs
+  double object_agreement = 0.8;           ///< fraction of them on the side of the pooled
+                                           ///< residual (a box's background does not agree)
+  double object_chi = 3.44;                ///< pooled |z| sqrt(n) / (1.2533 sigma_z) limit
+                                           ///< (sqrt of chi2(2) at p = 0.0027, 3 sigma)
+  double object_min_z = 0.2;               ///< and pooled |z| at least this (model errors are
+                                           ///< common to one object: they do not average out)
 };
 
 enum class FeatureClass : uint8_t {
@@ -166,6 +175,9 @@ struct BaselineTest {
   /// direction, which the static set (mostly far, small flow) does not show in its spread; on
   /// the simulator it flagged 29 % of the parked-car features, the reprojection test 0.2 %.
   bool epipolar_decides = true;  ///< false: the reprojection test ran and decides alone
+  /// The motion residual normalised by its limit (ellipse axes), image orientation: |z| > 1
+  /// is "failed"; NaN without a flow / reprojection test.
+  Eigen::Vector2d motion_z = Eigen::Vector2d::Constant(kNaN);
   bool failed() const { return motion_failed || (epipolar_failed && epipolar_decides); }
 };
 
@@ -187,6 +199,14 @@ struct FeatureDecision {
   bool motion_failed = false;
   BaselineTest baseline;            ///< the long-baseline test (frames 0: not run)
   bool epipolar_decides = true;     ///< false: the reprojection test ran and decides alone
+  /// Signed motion residual (observed - predicted, forward direction), px; the direction of
+  /// the depth shift (unit; the epipolar line) and the limit ellipse's semi-axes along it / across.
+  Eigen::Vector2d motion_vec_px = Eigen::Vector2d::Constant(kNaN);
+  Eigen::Vector2d along_dir = Eigen::Vector2d::Zero();
+  double limit_along_px = kNaN, limit_across_px = kNaN;
+  Eigen::Vector2d motion_z = Eigen::Vector2d::Constant(kNaN);  ///< motion_vec_px in limits (|z| > 1: failed)
+  bool object_failed = false;       ///< flagged by the object-level test (step 5)
+  double object_z = kNaN;           ///< that region's pooled |z| (NaN: test not run on it)
   /// The two-frame tests failed (the epipolar one only where it decides).
   bool twoFrameFailed() const { return motion_failed || (epipolar_failed && epipolar_decides); }
   /// Either test failed, on two frames or on the long baseline.
@@ -245,6 +265,22 @@ class DynamicFilter {
 /// two-frame test could not verify (kUnverified) takes the long-baseline class. Features
 /// outside regions keep their class.
 void combineBaseline(FeatureDecision& d, const FeatureDecision& far, MotionModel model, int frames);
+
+/// Step 5, the object-level test. A far object moving slowly (traffic along the line of sight
+/// while we stand, a truck ahead at our speed) leaves each of its features below the limit, but
+/// a rigid object moves them all the same way, while the per-feature noise (KLT, stereo depth)
+/// is independent. Per region (mask label), over the candidates with a flow / reprojection
+/// residual (the long-baseline one where it ran), each normalised by its own limit ellipse,
+/// z_i (|z_i| > 1: the feature fails alone): m = component-wise median of z_i. Under the static
+/// hypothesis m ~ N(0, (pi/2) sigma_z^2 / n I), sigma_z the robust spread of z over the static
+/// set (times outlier_threshold_scale, its limits being that much looser; 1/3 without enough
+/// of them). The region fails when |m| sqrt(n) / (1.2533 sigma_z) > object_chi, |m| >=
+/// object_min_z (errors of the camera motion are common to all features of one object and do
+/// not average out), at least object_min_features residuals, and object_agreement of them with
+/// z_i . m > 0 (a box detector's region also holds background, whose residuals scatter). Its
+/// candidates that agree and were kept become kDynamic (object_failed). Decisions of other
+/// classes are untouched.
+void objectLevelTest(std::vector<FeatureDecision>& decisions, const DynamicFilterOptions& options);
 
 const char* toString(FeatureClass c);
 const char* toString(MotionModel m);

@@ -186,6 +186,7 @@ FrontendFrame Frontend::process(const StereoFrame& frame, const cv::Mat& mask,
   }
   FilterResult fr = filter_.apply(in);
   testBaseline(in, fr.decisions);
+  objectLevelTest(fr.decisions, options_.filter);  // step 5 (off unless filter.object_test)
   out.model = fr.model;
   out.pnp_ok = fr.pnp_ok;
   out.T_c1_c0 = fr.T_c1_c0;
@@ -230,7 +231,7 @@ FrontendFrame Frontend::process(const StereoFrame& frame, const cv::Mat& mask,
       }
       if (age <= options_.dynamic_hold_frames) next_age[t.id] = age;
     }
-    if (d.twoFrameFailed() || (o.region && d.baseline.failed()) || o.held)
+    if (d.twoFrameFailed() || (o.region && d.baseline.failed()) || d.object_failed || o.held)
       next_moving.insert(t.id);
     const bool gone = (options_.drop_outliers && o.decision.cls == FeatureClass::kOutlier) ||
                       (options_.drop_dynamic && o.decision.cls == FeatureClass::kDynamic);

@@ -313,3 +313,46 @@ TEST(DynamicFilter, DepthAllowanceOnlyAlongTheEpipolarLine) {
     EXPECT_GT(d.depth_shift_px, 1.5) << d.reason();
   }
 }
+
+TEST(DynamicFilter, ObjectLevelTestPoolsTheResidualsOfOneRegion) {
+  // The camera stands; a far car (40-45 m) drives 0.05 m per frame across: 0.5-0.6 px of flow on
+  // each feature, below the 1.25 px limit, but the same way on all 20 of them.
+  Scene s;
+  const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
+  s.add(150, {-12, -3, 6}, {12, 1.5, 40}, I, 0, Eigen::Vector3d::Zero());   // static scene [0,150)
+  s.add(20, {2, 0, 8}, {4, 1.5, 12}, I, 1, Eigen::Vector3d::Zero());        // parked car   [150,170)
+  s.add(20, {-3, 0, 40}, {-1, 1.5, 45}, I, 2, {0.05, 0.0, 0.0});           // far mover    [170,190)
+  // A box detector's region: 12 background corners and 8 on a slow mover.
+  s.add(12, {5, -2, 30}, {8, 1.5, 40}, I, 3, Eigen::Vector3d::Zero());      // [190,202)
+  s.add(8, {5, 0, 40}, {8, 1.5, 45}, I, 3, {0.05, 0.0, 0.0});              // [202,210)
+  DynamicFilterOptions o;
+  const DynamicFilter f(kCam, o);
+  FilterResult r = f.apply(s.features);
+  ASSERT_EQ(r.model, MotionModel::kZeroFlow);
+  EXPECT_EQ(countIf(r, 170, 190, FeatureClass::kCandidateKept), 20);  // each passes alone
+  for (std::size_t i = 170; i < 190; ++i) {
+    const FeatureDecision& d = r.decisions[i];
+    ASSERT_TRUE(d.motion_z.allFinite());
+    EXPECT_NEAR(d.motion_z.norm(), d.motion_px / d.motion_limit_px, 1e-9);
+  }
+  objectLevelTest(r.decisions, o);  // switched off: nothing changes
+  EXPECT_EQ(countIf(r, 170, 190, FeatureClass::kCandidateKept), 20);
+
+  o.object_test = true;
+  objectLevelTest(r.decisions, o);
+  // Flagged: the features whose residual points the object's way (noise may turn one or two).
+  EXPECT_GE(countIf(r, 170, 190, FeatureClass::kDynamic), 18);
+  int flagged = 170;
+  while (!r.decisions[flagged].object_failed && flagged < 189) ++flagged;
+  EXPECT_NE(r.decisions[flagged].reason().find("object test failed"), std::string::npos);
+  EXPECT_EQ(countIf(r, 150, 170, FeatureClass::kCandidateKept), 20);  // the parked car keeps all
+  EXPECT_EQ(countIf(r, 0, 150, FeatureClass::kStatic), countIf(f.apply(s.features), 0, 150, FeatureClass::kStatic));
+  // The box: its background does not move with the mover, so the region does not agree and
+  // the test abstains rather than flag the background.
+  EXPECT_EQ(countIf(r, 190, 202, FeatureClass::kDynamic), 0);
+  // Too few features: no pooled decision.
+  o.object_min_features = 21;
+  FilterResult r2 = f.apply(s.features);
+  objectLevelTest(r2.decisions, o);
+  EXPECT_EQ(countIf(r2, 170, 190, FeatureClass::kCandidateKept), 20);
+}

@@ -3,6 +3,9 @@
 // mean flow over at least kMinFlowFrames measured frames exceeds kMovingPxPerFrame; tracks
 // shorter than that are not scored. The mask comes from the Yolo-Fastest detector (darknet,
 // models/yolo-fastest-1.1_coco) on keyframes, propagated in between.
+#include <cstdlib>
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include <map>
@@ -50,6 +53,8 @@ TEST(FrontendVtest, FlagsWalkingPeople) {
   o.dynamic_hold_frames = 10;  // a foot planted mid-stride stays dynamic
   o.mask_margin_px = 10;       // the detector's boxes cut off arms and feet
   o.keyframe.max_interval_s = 0.5;  // static camera: keyframes (detector runs) by time, every 5 frames
+  // CANYON_VTEST_OBJECT_TEST=1: the object-level test on (docs/vision.md measures both).
+  if (const char* e = std::getenv("CANYON_VTEST_OBJECT_TEST"); e && std::string(e) == "1") o.filter.object_test = true;
   // The intrinsics are unknown; with a still camera only pixel residuals matter.
   const CameraModel cam(768, 576, 700, 700, 384, 288, DistortionModel::kNone, {});
   Frontend fe(cam, std::nullopt, Eigen::Isometry3d::Identity(), o);
