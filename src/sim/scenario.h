@@ -66,7 +66,10 @@ struct BuildingSpec {
 struct StreetSpec {
   std::string axis = "ns";     ///< ns (the street runs north-south) | ew (east-west)
   int offset = 0;              ///< streets from the one through the origin (0), east / north positive
-  double width_m = 13.0;       ///< m, facade to facade (sidewalks included)
+  /// m, facade to facade (sidewalks included). 17.5 m = two 3 m sidewalks, a lane each way and a
+  /// parking lane (traffic needs 2.2 m beside the lanes): at 13 m the canyon held no parked cars,
+  /// which the vision evaluation needs (parked features must be kept).
+  double width_m = 17.5;
   double height_min_m = 60.0;  ///< m, buildings fronting the street, lowest
   double height_max_m = 120.0; ///< m, highest
 };

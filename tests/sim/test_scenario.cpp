@@ -72,7 +72,10 @@ TEST(Scenario, CanyonStreetAndOpenSkyBudget) {
   ASSERT_EQ(u.city.streets.size(), 1u);
   EXPECT_EQ(u.city.streets[0].axis, "ns");
   EXPECT_EQ(u.city.streets[0].offset, 0);
-  EXPECT_GT(u.city.streets[0].height_min_m / u.city.streets[0].width_m, 4.0);
+  // A deep canyon (height over width above 3), still wide enough for a lane each way and a
+  // parking lane beside it (3.5 m + 2.2 m per half road), so that parked cars line it.
+  EXPECT_GT(u.city.streets[0].height_min_m / u.city.streets[0].width_m, 3.0);
+  EXPECT_GE(0.5 * (u.city.streets[0].width_m - 2.0 * u.city.sidewalk_m), 3.5 + 2.2);
   EXPECT_TRUE(o.city.streets.empty());
   EXPECT_LT(o.gnss.thermal_noise.carrier_sigma_m, u.gnss.thermal_noise.carrier_sigma_m);
   EXPECT_LT(o.gnss.cycle_slips.rate_per_min, u.gnss.cycle_slips.rate_per_min);
