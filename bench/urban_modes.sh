@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# rtk against rtk-ins on several simulated urban canyons (issue 5's comparison), one row per seed:
+# fix rate, wrong-fix rate and 3D RMS of each, scored as `canyon demo` scores them (rtk at the
+# antenna, rtk-ins at the body origin). One seed decides little in a canyon, where every outlier
+# and fix decision amplifies small differences; the mean over seeds is the figure to compare.
+#
+#   bench/urban_modes.sh [BUILD_DIR] [SECONDS] [SEEDS...]   (defaults: build, 120, 1 2 3 4 5)
+#   extra solve settings for rtk-ins: RTK_INS_SET="rtk.innovation_gate_sigma=0" bench/urban_modes.sh
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+build=${1:-$here/../build}
+secs=${2:-120}
+shift $(( $# > 2 ? 2 : $# )) || true
+seeds=${*:-1 2 3 4 5}
+canyon=$build/apps/canyon/canyon
+[ -x "$canyon" ] || { echo "build canyon first ($canyon)" >&2; exit 2; }
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+printf 'base: urban-canyon\ncamera: {rate_hz: 0.1}\n' > "$out/uc.yaml"   # no images needed
+set_args=()
+for kv in ${RTK_INS_SET:-}; do set_args+=(--set "$kv"); done
+# fix% wrong% 3D-RMS from canyon eval's text output ("all" column)
+score() { "$canyon" eval "$@" | awk '/^fix rate/{f=$(NF-1)} /^wrong-fix/{w=$(NF-1)} /^RMS 3D/{r=$(NF-1)} END{print f, w, r}'; }
+echo "| seed | rtk fix % | rtk wrong % | rtk 3D RMS m | rtk-ins fix % | rtk-ins wrong % | rtk-ins 3D RMS m |"
+echo "|---|---|---|---|---|---|---|"
+for s in $seeds; do
+  d=$out/s$s
+  "$canyon" simulate --scenario "$out/uc.yaml" --duration "$secs" --seed "$s" --out "$d" >/dev/null 2>&1
+  lever=$(awk -F'[][]' '/lever_arm_b/{gsub(/ /, "", $2); print $2}' "$d/calib.yaml")
+  "$canyon" solve --mode rtk --dataset "$d" --out "$d/rtk.pos" 2>/dev/null
+  "$canyon" solve --mode rtk-ins --dataset "$d" "${set_args[@]}" --out "$d/ins.pos" 2>/dev/null
+  read -r rf rw rr < <(score --truth "$d/truth.csv" --solution "$d/rtk.pos" --lever-arm "$lever")
+  read -r if_ iw ir < <(score --truth "$d/truth.csv" --solution "$d/ins.pos")
+  echo "| $s | $rf | $rw | $rr | $if_ | $iw | $ir |" | tee -a "$out/rows"
+  rm -rf "$d"
+done
+awk -F'|' '{for (i = 3; i <= 8; ++i) m[i] += $i; n++}
+  END {printf "| mean |"; for (i = 3; i <= 8; ++i) printf " %.2f |", m[i] / n; print ""}' "$out/rows"
