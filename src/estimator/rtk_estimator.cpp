@@ -189,7 +189,7 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
     else if (!far_since_) far_since_ = ts;
     if (dt <= 0.0 || dt > opt_.max_gap_s || (far && ts - *far_since_ >= opt_.reset_after_s)) {
       far_since_.reset();
-      out.restarted = prev != nullptr;
+      out.restarted = true;
       resetWindow();
       prev = nullptr;
       p0 = apriori;
