@@ -5,7 +5,8 @@
 # and fix decision amplifies small differences; the mean over seeds is the figure to compare.
 #
 #   bench/urban_modes.sh [BUILD_DIR] [SECONDS] [SEEDS...]   (defaults: build, 120, 1 2 3 4 5)
-#   extra solve settings for rtk-ins: RTK_INS_SET="rtk.innovation_gate_sigma=0" bench/urban_modes.sh
+#   extra solve settings, for both modes and for rtk-ins only:
+#     BOTH_SET="gnss.stochastic=cmp" RTK_INS_SET="rtk.innovation_gate_sigma=0" bench/urban_modes.sh
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-$here/../build}
@@ -17,7 +18,9 @@ canyon=$build/apps/canyon/canyon
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 printf 'base: urban-canyon\ncamera: {rate_hz: 0.1}\n' > "$out/uc.yaml"   # no images needed
-set_args=()
+both_args=()
+for kv in ${BOTH_SET:-}; do both_args+=(--set "$kv"); done
+set_args=("${both_args[@]}")
 for kv in ${RTK_INS_SET:-}; do set_args+=(--set "$kv"); done
 # fix% wrong% 3D-RMS from canyon eval's text output ("all" column)
 score() { "$canyon" eval "$@" | awk '/^fix rate/{f=$(NF-1)} /^wrong-fix/{w=$(NF-1)} /^RMS 3D/{r=$(NF-1)} END{print f, w, r}'; }
@@ -27,7 +30,7 @@ for s in $seeds; do
   d=$out/s$s
   "$canyon" simulate --scenario "$out/uc.yaml" --duration "$secs" --seed "$s" --out "$d" >/dev/null 2>&1
   lever=$(awk -F'[][]' '/lever_arm_b/{gsub(/ /, "", $2); print $2}' "$d/calib.yaml")
-  "$canyon" solve --mode rtk --dataset "$d" --out "$d/rtk.pos" 2>/dev/null
+  "$canyon" solve --mode rtk --dataset "$d" "${both_args[@]}" --out "$d/rtk.pos" 2>/dev/null
   "$canyon" solve --mode rtk-ins --dataset "$d" "${set_args[@]}" --out "$d/ins.pos" 2>/dev/null
   read -r rf rw rr < <(score --truth "$d/truth.csv" --solution "$d/rtk.pos" --lever-arm "$lever")
   read -r if_ iw ir < <(score --truth "$d/truth.csv" --solution "$d/ins.pos")
