@@ -130,6 +130,29 @@ bool InertialModel::zeroVelocity(const EpochState& s) const {
   return stationaryAlignment(s.time, Eigen::Map<const Eigen::Vector3d>(s.p)).has_value();
 }
 
+std::optional<std::pair<Eigen::Quaterniond, Eigen::Vector3d>> InertialModel::staticAnchor(GpsTime t) const {
+  if (opt_.anchor_max_age_s <= 0.0) return std::nullopt;
+  if (samples_.empty()) return std::nullopt;
+  const int64_t t0 = std::max(samples_.front().stamp_ns, t.ns - static_cast<int64_t>(opt_.anchor_max_age_s * 1e9));
+  const imu::ImuSamples recent = imu::sliceImu(samples_, t0, t.ns);
+  const std::vector<imu::StationaryInterval> still = imu::detectStationary(recent);
+  if (still.empty()) return std::nullopt;
+  const imu::StationaryInterval& last = still.back();
+  std::size_t begin = last.begin;
+  while (recent[last.end - 1].stamp_ns - recent[begin].stamp_ns > 30'000'000'000LL) ++begin;
+  imu::AlignmentOptions ao;
+  ao.latitude = frame_->origin().lat;
+  const auto a = imu::alignStatic(recent, begin, last.end, ao);
+  if (!a) return std::nullopt;
+  imu::NavState n0, n1;
+  n0.stamp_ns = recent[last.end - 1].stamp_ns;
+  n0.q_w_b = Eigen::Quaterniond(a->R_w_b);
+  imu::ImuBias b;
+  b.gyro = a->gyro_bias;
+  if (!imu::propagate(*frame_, n0, b, samples_, t.ns, n1)) return std::nullopt;
+  return std::make_pair(n1.q_w_b, a->gyro_bias);
+}
+
 std::optional<InertialInit> InertialModel::initInMotion(GpsTime t, const Eigen::Vector3d& v_e,
                                                         const std::optional<Eigen::Vector3d>& v_prev_e,
                                                         double dt) const {
@@ -142,16 +165,27 @@ std::optional<InertialInit> InertialModel::initInMotion(GpsTime t, const Eigen::
   const Eigen::Vector3d f_w = a_w - frame_->gravity(Eigen::Vector3d::Zero());
   const Eigen::Vector3d v_w = frame_->R_w_e() * v_e;
   InertialInit init;
+  if (const auto anchor = staticAnchor(t)) {
+    const Eigen::Vector3d x_w = anchor->first * Eigen::Vector3d::UnitX();
+    const double turn = std::atan2(v_w.y(), v_w.x()) - std::atan2(x_w.y(), x_w.x());
+    init.q_w_b = (Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()) * anchor->first).normalized();
+    init.bias.gyro = anchor->second;
+    init.gyro_bias_sigma = opt_.init_static_gyro_bias_sigma;
+    init.tilt_sigma_deg = opt_.anchor_tilt_sigma_deg;
+    return init;
+  }
   init.q_w_b = Eigen::Quaterniond(triad(f_b, Eigen::Vector3d::UnitX(), f_w, v_w)).normalized();
   if (static_gyro_bias_) init.bias.gyro = *static_gyro_bias_;
   init.gyro_bias_sigma = static_gyro_bias_ ? opt_.init_static_gyro_bias_sigma : opt_.init_gyro_bias_sigma;
+  init.tilt_sigma_deg = opt_.init_tilt_sigma_deg;
   return init;
 }
 
 ceres::CostFunction* InertialModel::initPrior(EpochState& s, const InertialInit& init,
                                               const ceres::Manifold* quat) const {
   // Tangent of the quaternion manifold: half the rotation vector about w's axes (E, N tilt, U yaw).
-  const double tilt = 0.5 * opt_.init_tilt_sigma_deg * kDeg, yaw = 0.5 * opt_.init_yaw_sigma_deg * kDeg;
+  const double tilt_deg = init.tilt_sigma_deg > 0.0 ? init.tilt_sigma_deg : opt_.init_tilt_sigma_deg;
+  const double tilt = 0.5 * tilt_deg * kDeg, yaw = 0.5 * opt_.init_yaw_sigma_deg * kDeg;
   Eigen::VectorXd sigma(9);
   sigma << tilt, tilt, yaw, Eigen::Vector3d::Constant(init.gyro_bias_sigma), Eigen::Vector3d::Constant(opt_.init_accel_bias_sigma);
   std::vector<MarginalizationPrior::Block> blocks{

@@ -17,9 +17,16 @@
 // Alignment:
 //  - static (the last second of IMU data stationary, imu/static_alignment.h): gyro bias (with the
 //    vertical Earth rate removed) and roll/pitch, remembered for the in-motion start;
-//  - in motion (GNSS speed above init_speed_mps): TRIAD of two vector pairs, the specific force
+//  - in motion (GNSS speed above init_speed_mps), after a stationary interval that ended at most
+//    anchor_max_age_s ago: roll, pitch and gyro bias from that interval (alignStatic over its last
+//    30 s), carried to now by the gyros (imu::propagate), then turned about the vertical until the
+//    body x axis points along the GNSS velocity (no side slip: a wheeled vehicle). The tilt of a
+//    few seconds of gyro integration is good to a tenth of a degree, where the tilt from GNSS
+//    accelerations in a canyon is degrees off (NLOS Doppler), and a wrong tilt is a wrong
+//    horizontal acceleration that the window then books on the accelerometer bias;
+//  - in motion without such an interval: TRIAD of two vector pairs, the specific force
 //    f_b (mean over the last interval) against a_w - g_w (a_w from the GNSS velocity change), and
-//    the body x axis against the GNSS velocity direction (no side slip: a wheeled vehicle).
+//    the body x axis against the GNSS velocity direction.
 //    The first inertial state gets a prior: tilt init_tilt_sigma, yaw init_yaw_sigma (in the
 //    quaternion tangent, i.e. half-angles about w's axes), biases as known.
 #include <memory>
@@ -42,6 +49,8 @@ struct InertialOptions {
   imu::ImuNoise noise;
   double init_speed_mps = 3.0;         ///< heading from the GNSS velocity above this speed
   double init_tilt_sigma_deg = 3.0;    ///< prior of the first inertial state, roll and pitch
+  double anchor_max_age_s = 120.0;     ///< a stationary interval ending this recently anchors the tilt
+  double anchor_tilt_sigma_deg = 0.5;  ///< prior of roll and pitch carried from that interval
   double init_yaw_sigma_deg = 10.0;    ///< prior, yaw
   double init_gyro_bias_sigma = 5e-3;  ///< rad/s, without a static alignment
   double init_static_gyro_bias_sigma = 5e-4;  ///< rad/s, after a static alignment
@@ -58,6 +67,7 @@ struct InertialInit {
   Eigen::Quaterniond q_w_b = Eigen::Quaterniond::Identity();
   imu::ImuBias bias;
   double gyro_bias_sigma = 0.0;
+  double tilt_sigma_deg = 0.0;  ///< prior on roll and pitch; 0: InertialOptions::init_tilt_sigma_deg
 };
 
 class InertialModel {
@@ -109,6 +119,8 @@ class InertialModel {
   std::optional<Eigen::Vector3d> static_gyro_bias_;
   /// The static alignment of the second of IMU data before t, if that second is stationary.
   std::optional<imu::StaticAlignment> stationaryAlignment(GpsTime t, const Eigen::Vector3d& pos_e) const;
+  /// The attitude at t (yaw arbitrary) and gyro bias carried from the last stationary interval.
+  std::optional<std::pair<Eigen::Quaterniond, Eigen::Vector3d>> staticAnchor(GpsTime t) const;
 };
 
 }  // namespace canyon::estimator

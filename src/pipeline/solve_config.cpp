@@ -96,6 +96,8 @@ void SolveConfig::bind(config::Registry& r) {
   r.add("ins.lever_arm_b", lever_arm_b, "GNSS antenna in the body frame, x,y,z in m; empty: calib.yaml");
   r.add("ins.init_speed_mps", ins.init_speed_mps, "m/s", "in-motion alignment: heading from GNSS velocity above this");
   r.add("ins.init_tilt_sigma_deg", ins.init_tilt_sigma_deg, "deg", "prior sigma of the initial roll and pitch");
+  r.add("ins.anchor_max_age_s", ins.anchor_max_age_s, "s", "tilt from a standstill that ended this recently, carried by the gyros; 0 off");
+  r.add("ins.anchor_tilt_sigma_deg", ins.anchor_tilt_sigma_deg, "deg", "prior sigma of roll and pitch carried from the standstill");
   r.add("ins.init_yaw_sigma_deg", ins.init_yaw_sigma_deg, "deg", "prior sigma of the initial yaw");
   r.add("ins.init_gyro_bias_sigma", ins.init_gyro_bias_sigma, "rad/s", "prior sigma of the gyro bias without static alignment");
   r.add("ins.init_static_gyro_bias_sigma", ins.init_static_gyro_bias_sigma, "rad/s", "prior sigma of the gyro bias after static alignment");
