@@ -40,7 +40,7 @@ struct StochasticOptions {
   bool cmp_weights_phase = false;  ///< apply the CMP term to the phase too (scaled by phase/code ratio)
   int cmp_window = 10;             ///< epochs in the running window
   double cmp_max_gap_s = 5.0;      ///< larger gaps restart the arc's statistics
-  double cn0_ref_dbhz = 0.0;       ///< > 0: scale variances by 10^((cn0_ref - cn0)/10) when cn0 < cn0_ref
+  double cn0_ref_dbhz = 45.0;      ///< > 0: scale variances by 10^((cn0_ref - cn0)/10) when cn0 < cn0_ref
 };
 
 /// The elevation-only variance of the paper: sigma0^2 above 30 deg, sigma0^2/sin^2(el) below.
