@@ -7,13 +7,19 @@
 //       [--every-frame] [--frames N] [--margin PX] [--motion PX] [--epipolar PX] [--label TEXT]
 //       [--baseline FRAMES] [--sigmas K]     (FrontendOptions::baseline_frames / _noise_sigmas)
 //       [--sigmas2 K]                        (two-frame DynamicFilterOptions::noise_sigmas)
-//       [--no-track-labels] [--epipolar-decides] [--forward-only] [--isotropic]
+//       [--no-track-labels] [--epipolar-decides] [--forward-only] [--isotropic] [--no-chain]
 //                                            (switch off labels_by_track, reprojection_decides,
-//                                             reprojection_both_ways, reprojection_anisotropic)
+//                                             reprojection_both_ways, reprojection_anisotropic,
+//                                             baseline_chain)
+//       [--no-rebase] [--hold-run N] [--hold N]  (FrontendOptions::baseline_rebase,
+//                                             dynamic_hold_min_run, dynamic_hold_frames)
 //       [--object-test] [--object-min-z Z] [--object-min-features N]
 //                                            (DynamicFilterOptions::object_test, object_min_z, _min_features)
 //       [--dump FILE]                        (one CSV row per observation: truth, distance to
 //                                             the nearest other label, class, both tests)
+//       [--motion-dump FILE]                 (one CSV row per metric camera motion the filter used,
+//                                             two-frame and long-baseline, with the truth motion
+//                                             from truth.csv and calib.yaml's T_b_c)
 //
 // oracle: the labels' pixels of every dynamic-class object, moving or parked; oracle-boxes:
 // their bounding boxes (what a box detector marks); oracle-moving: moving objects only. The
@@ -23,6 +29,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,6 +38,9 @@
 #include <time.h>
 
 #include "common/diagnostics.h"
+#include "common/geodesy.h"
+#include "config/calibration_yaml.h"
+#include "solution/readers.h"
 #include "vision/detector.h"
 #include "vision/feature_scoring.h"
 #include "vision/frontend.h"
@@ -49,8 +60,11 @@ struct Args {
   double motion = -1, epipolar = -1;
   int baseline = -1;
   double sigmas = -1, sigmas2 = -1;
+  bool chain = true, rebase = true;
+  int hold_run = -1, hold = -1;
   bool track_labels = true, reprojection_decides = true, both_ways = true, anisotropic = true;
   std::string dump;  // per-observation CSV for analysis
+  std::string motion_dump;  // per-motion CSV against the truth
   bool object_test = false;
   double object_min_z = -1;
   int object_min_features = -1;
@@ -89,6 +103,73 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// Camera-to-world poses of cam0 at the truth epochs (ENU at the first epoch), by stamp.
+std::map<int64_t, Eigen::Isometry3d> truthCameraPoses(const std::string& dir) {
+  Diagnostics diag;
+  const std::vector<SolutionEpoch> truth = readTrajectory(dir + "/truth.csv", diag);
+  const Calibration calib = config::readCalibration(dir + "/calib.yaml");
+  std::map<int64_t, Eigen::Isometry3d> poses;
+  if (truth.empty() || calib.cameras.empty()) return poses;
+  for (const SolutionEpoch& e : truth) {
+    Eigen::Isometry3d T_w_b = Eigen::Isometry3d::Identity();
+    T_w_b.linear() = e.q_enu_body.toRotationMatrix();
+    T_w_b.translation() = ecefToEnu(e.pos, truth.front().pos);
+    poses[e.time.ns] = T_w_b * calib.cameras[0].T_b_c;
+  }
+  return poses;
+}
+
+// --motion-dump: every metric camera motion the filter used (two-frame PnP, long baselines)
+// against the truth; rotation error as a rotation vector (deg), translation error (m), both in
+// the current camera frame. With --no-chain it also writes what the chain of the two-frame
+// PnP motions would have been ("chain-unused"; frames where the filter ran none break it).
+struct MotionDump {
+  FILE* f;
+  std::map<int64_t, Eigen::Isometry3d> truth;
+  std::deque<int64_t> stamps;                          // back(): this frame
+  std::deque<std::optional<Eigen::Isometry3d>> links;  // two-frame PnP motions, back(): into this frame
+
+  MotionDump(const std::string& path, const std::string& dir)
+      : f(std::fopen(path.c_str(), "w")), truth(truthCameraPoses(dir)) {
+    if (!f) throw InputError(path, 0, "cannot write");
+    std::fprintf(f, "frame,frames,kind,model,static,t_x,t_y,t_z,dt_x,dt_y,dt_z,dr_x,dr_y,dr_z\n");
+  }
+  ~MotionDump() { std::fclose(f); }
+
+  void row(long frame, int frames, const char* kind, MotionModel model, const Eigen::Isometry3d& est,
+           const Eigen::Isometry3d& t, int static_count) {
+    const Eigen::AngleAxisd dr(est.linear() * t.linear().transpose());
+    const Eigen::Vector3d rv = dr.axis() * dr.angle() / kDeg, dt = est.translation() - t.translation();
+    const Eigen::Vector3d& tt = t.translation();
+    std::fprintf(f, "%ld,%d,%s,%s,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", frame, frames, kind,
+                 toString(model), static_count, tt.x(), tt.y(), tt.z(), dt.x(), dt.y(), dt.z(), rv.x(), rv.y(), rv.z());
+  }
+
+  void add(long frame, int64_t stamp, const FrontendFrame& out) {
+    stamps.push_back(stamp);
+    links.push_back(out.pnp_ok ? std::optional<Eigen::Isometry3d>(out.T_c1_c0) : std::nullopt);
+    while (stamps.size() > 16) stamps.pop_front(), links.pop_front();
+    const int n = static_cast<int>(stamps.size());
+    auto truthMotion = [&](int frames) -> std::optional<Eigen::Isometry3d> {
+      const auto p1 = truth.find(stamps.back()), p0 = truth.find(stamps[n - 1 - frames]);
+      if (p1 == truth.end() || p0 == truth.end()) return std::nullopt;
+      return p1->second.inverse() * p0->second;
+    };
+    if (n >= 2 && out.pnp_ok)
+      if (auto t = truthMotion(1)) row(frame, 1, "pnp", out.model, out.T_c1_c0, *t, 0);
+    for (const BaselineMotion& b : out.baselines) {
+      const auto t = b.frames < n ? truthMotion(b.frames) : std::nullopt;
+      if (!t) continue;
+      if (b.pnp_ok) row(frame, b.frames, b.chained ? "chain" : "pnp", b.model, b.T_c1_c0, *t, b.static_count);
+      if (b.chained) continue;
+      Eigen::Isometry3d c = Eigen::Isometry3d::Identity();
+      bool ok = true;
+      for (int k = n - b.frames; k < n && ok; ++k) ok = links[k].has_value(), c = ok ? *links[k] * c : c;
+      if (ok) row(frame, b.frames, "chain-unused", b.model, c, *t, b.static_count);
+    }
+  }
+};
+
 void printScore(const Args& a, int border, const DynamicScore& s) {
   std::printf("| %s | %d | %ld | %ld | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %ld |\n", a.label.c_str(), border,
               s.moving(), s.parked(), s.precision(), s.recall(), s.parkedKept(), s.detectorPrecision(),
@@ -115,8 +196,13 @@ int main(int argc, char** argv) {
     else if (k == "--baseline") a.baseline = std::stoi(val());
     else if (k == "--sigmas") a.sigmas = std::stod(val());
     else if (k == "--dump") a.dump = val();
+    else if (k == "--motion-dump") a.motion_dump = val();
     else if (k == "--sigmas2") a.sigmas2 = std::stod(val());
     else if (k == "--no-track-labels") a.track_labels = false;
+    else if (k == "--no-chain") a.chain = false;
+    else if (k == "--no-rebase") a.rebase = false;
+    else if (k == "--hold-run") a.hold_run = std::stoi(val());
+    else if (k == "--hold") a.hold = std::stoi(val());
     else if (k == "--epipolar-decides") a.reprojection_decides = false;
     else if (k == "--forward-only") a.both_ways = false;
     else if (k == "--isotropic") a.anisotropic = false;
@@ -143,6 +229,10 @@ int main(int argc, char** argv) {
     if (a.sigmas >= 0) fo.baseline_noise_sigmas = a.sigmas;
     if (a.sigmas2 >= 0) fo.filter.noise_sigmas = a.sigmas2;
     fo.labels_by_track = a.track_labels;
+    fo.baseline_chain = a.chain;
+    fo.baseline_rebase = a.rebase;
+    if (a.hold_run >= 0) fo.dynamic_hold_min_run = a.hold_run;
+    if (a.hold >= 0) fo.dynamic_hold_frames = a.hold;
     fo.filter.reprojection_decides = a.reprojection_decides;
     fo.filter.reprojection_both_ways = a.both_ways;
     fo.filter.reprojection_anisotropic = a.anisotropic;
@@ -196,7 +286,9 @@ int main(int argc, char** argv) {
     FILE* dump = a.dump.empty() ? nullptr : std::fopen(a.dump.c_str(), "w");
     if (dump)
       std::fprintf(dump, "frame,id,truth,obj,edge,cls,held,region,src,model,len,flow,has_pt,depth,epi,epi_lim,epi_f,mtest,mot,mot_lim,"
-                         "mot_f,bframes,bmodel,bepi,bepi_lim,bepi_f,bmtest,bmot,bmot_lim,bmot_f,obj_z,obj_f\n");
+                         "mot_f,bframes,bmodel,bepi,bepi_lim,bepi_f,bmtest,bmot,bmot_lim,bmot_f,obj_z,obj_f,along,across,dshift\n");
+    std::unique_ptr<MotionDump> mdump;
+    if (!a.motion_dump.empty()) mdump = std::make_unique<MotionDump>(a.motion_dump, a.dir);
     while (auto f = src.next()) {
       if (a.frames > 0 && frames >= a.frames) break;
       const cv::Mat mask = det && a.every_frame ? runDetector(*f) : cv::Mat();
@@ -206,6 +298,7 @@ int main(int argc, char** argv) {
       fe_ms.push_back(out.timing.total_ms - out.timing.mask_ms);
       keyframes += out.keyframe.keyframe;
       ++models[static_cast<int>(out.model)];
+      if (mdump) mdump->add(frames, f->stamp_ns, out);
       const cv::Mat label = readLabelImage(a.dir, f->stamp_ns, 0);
       scoreFrame(out, label, objects, s0, score0);
       scoreFrame(out, label, objects, s2, score2);
@@ -219,7 +312,7 @@ int main(int argc, char** argv) {
           const int v = std::clamp(static_cast<int>(std::lround(ft.px_left.y)), 0, label.rows - 1);
           const FeatureDecision& d = ft.decision;
           const BaselineTest& b = d.baseline;
-          std::fprintf(dump, "%ld,%llu,%s,%u,%d,%s,%d,%d,%s,%s,%d,%.3f,%d,%.2f,%.3f,%.3f,%d,%d,%.3f,%.3f,%d,%d,%s,%.3f,%.3f,%d,%d,%.3f,%.3f,%d,%.3f,%d\n",
+          std::fprintf(dump, "%ld,%llu,%s,%u,%d,%s,%d,%d,%s,%s,%d,%.3f,%d,%.2f,%.3f,%.3f,%d,%d,%.3f,%.3f,%d,%d,%s,%.3f,%.3f,%d,%d,%.3f,%.3f,%d,%.3f,%d,%.3f,%.3f,%.3f\n",
                        frames, static_cast<unsigned long long>(ft.id), toString(t0), label.at<uint16_t>(v, u),
                        edgeDistance(label, ft.px_left, 12), toString(ft.cls()), ft.held ? 1 : 0, ft.region,
                        toString(out.mask_source), toString(out.model), ft.track_length,
@@ -227,7 +320,8 @@ int main(int argc, char** argv) {
                        d.epipolar_limit_px, d.epipolar_failed && d.epipolar_decides ? 1 : 0, static_cast<int>(d.motion_test), d.motion_px,
                        d.motion_limit_px, d.motion_failed ? 1 : 0, b.frames, toString(b.model), b.epipolar_px,
                        b.epipolar_limit_px, b.epipolar_failed && b.epipolar_decides ? 1 : 0, static_cast<int>(b.motion_test), b.motion_px,
-                       b.motion_limit_px, b.motion_failed ? 1 : 0, d.object_z, d.object_failed ? 1 : 0);
+                       b.motion_limit_px, b.motion_failed ? 1 : 0, d.object_z, d.object_failed ? 1 : 0,
+                       d.reprojection_along_px, d.reprojection_across_px, d.depth_shift_px);
         }
         long* m = by_model[static_cast<int>(out.model)];
         if (t == FeatureTruth::kParked) ++m[0], m[1] += !ft.usable();
@@ -250,6 +344,7 @@ int main(int argc, char** argv) {
       ++frames;
     }
     if (dump) std::fclose(dump);
+    mdump.reset();
     std::printf("| detector | border px | mover obs | parked obs | precision | recall | parked kept | "
                 "detector-only precision | detector-only recall | detector-only parked kept | border obs |\n"
                 "|---|---|---|---|---|---|---|---|---|---|---|\n");

@@ -6,6 +6,8 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
+#include "vision/static_motion.h"
+
 namespace canyon::vision {
 namespace {
 
@@ -117,7 +119,8 @@ void classify(FeatureDecision& d) {
 }
 }  // namespace
 
-FilterResult DynamicFilter::apply(const std::vector<FilterFeature>& in) const {
+FilterResult DynamicFilter::apply(const std::vector<FilterFeature>& in,
+                                 const std::optional<Eigen::Isometry3d>& known_motion) const {
   FilterResult r;
   r.decisions.resize(in.size());
   std::vector<std::size_t> stat;
@@ -156,12 +159,12 @@ FilterResult DynamicFilter::apply(const std::vector<FilterFeature>& in) const {
       r.model = MotionModel::kHomography;
       r.H = H;
       testFlow(in, r);
-      testPnpInHomography(in, stat, r);
+      testPnpInHomography(in, stat, known_motion, r);
       applyNoiseFloor(in, r);
       return r;
     }
   }
-  testEpipolar(in, stat, r);
+  testEpipolar(in, stat, known_motion, r);
   applyNoiseFloor(in, r);
   return r;
 }
@@ -320,36 +323,22 @@ void DynamicFilter::testFlow(const std::vector<FilterFeature>& in, FilterResult&
 }
 
 void DynamicFilter::testPnpInHomography(const std::vector<FilterFeature>& in, const std::vector<std::size_t>& stat,
-                                        FilterResult& r) const {
+                                        const std::optional<Eigen::Isometry3d>& known, FilterResult& r) const {
   // H fits most static features when they are far (facades), yet a slow translation still
   // gives near objects (a parked car at the kerb) parallax that H reads as motion. The metric
   // motion from PnP on the static stereo points holds for any translation, zero included.
   const double f = 0.5 * (fx_ + fy_);
-  std::vector<cv::Point3d> obj;
-  std::vector<cv::Point2d> img;
-  for (std::size_t i : stat) {
-    if (!in[i].p_prev_c) continue;
-    obj.emplace_back(in[i].p_prev_c->x(), in[i].p_prev_c->y(), in[i].p_prev_c->z());
-    img.push_back(cvPt(in[i].xn_cur));
-  }
-  if (static_cast<int>(obj.size()) < options_.min_pnp) return;
-  const cv::Mat I3 = cv::Mat::eye(3, 3, CV_64F);
-  cv::Mat rvec, tvec, Rcv;
-  std::vector<int> inl;
-  if (!cv::solvePnPRansac(obj, img, I3, cv::noArray(), rvec, tvec, false, 200,
-                          static_cast<float>(options_.ransac_threshold_px / f), options_.ransac_confidence, inl,
-                          cv::SOLVEPNP_ITERATIVE) ||
-      2 * inl.size() < obj.size() || static_cast<int>(inl.size()) < options_.min_pnp)
-    return;
-  cv::Rodrigues(rvec, Rcv);
-  Eigen::Matrix3d R;
-  Eigen::Vector3d t;
-  cv::cv2eigen(Rcv, R);
-  cv::cv2eigen(tvec, t);
+  std::optional<StaticMotion> m;
+  if (known) m = StaticMotion{*known, static_cast<int>(stat.size())};
+  else
+    m = estimateStaticMotion(in, stat, options_.ransac_threshold_px / f, options_.ransac_confidence,
+                             options_.min_pnp);
+  if (!m) return;
+  const Eigen::Matrix3d R = m->T_c1_c0.linear();
+  const Eigen::Vector3d t = m->T_c1_c0.translation();
   r.pnp_ok = true;
-  r.pnp_inliers = static_cast<int>(inl.size());
-  r.T_c1_c0.linear() = R;
-  r.T_c1_c0.translation() = t;
+  r.pnp_inliers = m->inliers;
+  r.T_c1_c0 = m->T_c1_c0;
   for (std::size_t i = 0; i < in.size(); ++i)
     if (in[i].has_prev && reprojectionTest(in[i], R, t, r.decisions[i])) classify(r.decisions[i]);
 }
@@ -420,28 +409,32 @@ double DynamicFilter::reprojectionLimit(double r, double along, double across, d
 }
 
 void DynamicFilter::testEpipolar(const std::vector<FilterFeature>& in, const std::vector<std::size_t>& stat,
-                                 FilterResult& r) const {
+                                 const std::optional<Eigen::Isometry3d>& known, FilterResult& r) const {
   const double f = 0.5 * (fx_ + fy_);
-  std::vector<cv::Point2d> na, nb;
-  for (std::size_t i : stat) {
-    na.push_back(cvPt(in[i].xn_prev));
-    nb.push_back(cvPt(in[i].xn_cur));
-  }
-  // The calibrated form of F: E by 5-point RANSAC (5 DOF rather than F's 7, so it does not
-  // bend to the noise of one image part), with local optimisation of the consensus set.
-  const cv::Mat I3 = cv::Mat::eye(3, 3, CV_64F);
-  std::vector<uchar> inl;
-  cv::Mat Ecv = cv::findEssentialMat(na, nb, I3, cv::USAC_ACCURATE, options_.ransac_confidence,
-                                     options_.ransac_threshold_px / f, 1000, inl);
-  if (Ecv.rows < 3 || Ecv.cols != 3 || inl.size() != stat.size()) return;  // all stay kUnverified
-  Ecv = Ecv.rowRange(0, 3).clone();
-  r.f_inliers = static_cast<int>(std::count(inl.begin(), inl.end(), uchar{1}));
-  if (r.f_inliers < options_.min_static) return;
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity(), E;
   Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  cv::cv2eigen(Ecv, E);
   bool have_motion = false;
-  {
+  std::optional<StaticMotion> pnp;
+  if (known) {
+    pnp = StaticMotion{*known, static_cast<int>(stat.size())};
+    r.f_inliers = static_cast<int>(stat.size());
+  } else {
+    std::vector<cv::Point2d> na, nb;
+    for (std::size_t i : stat) {
+      na.push_back(cvPt(in[i].xn_prev));
+      nb.push_back(cvPt(in[i].xn_cur));
+    }
+    // The calibrated form of F: E by 5-point RANSAC (5 DOF rather than F's 7, so it does not
+    // bend to the noise of one image part), with local optimisation of the consensus set.
+    const cv::Mat I3 = cv::Mat::eye(3, 3, CV_64F);
+    std::vector<uchar> inl;
+    cv::Mat Ecv = cv::findEssentialMat(na, nb, I3, cv::USAC_ACCURATE, options_.ransac_confidence,
+                                       options_.ransac_threshold_px / f, 1000, inl);
+    if (Ecv.rows < 3 || Ecv.cols != 3 || inl.size() != stat.size()) return;  // all stay kUnverified
+    Ecv = Ecv.rowRange(0, 3).clone();
+    r.f_inliers = static_cast<int>(std::count(inl.begin(), inl.end(), uchar{1}));
+    if (r.f_inliers < options_.min_static) return;
+    cv::cv2eigen(Ecv, E);
     cv::Mat Rcv, tcv;
     std::vector<uchar> pose_mask = inl;
     if (cv::recoverPose(Ecv, na, nb, I3, Rcv, tcv, pose_mask) > 0) {
@@ -449,37 +442,23 @@ void DynamicFilter::testEpipolar(const std::vector<FilterFeature>& in, const std
       cv::cv2eigen(tcv, t);
       have_motion = true;
     }
+    // Metric camera motion from the static inliers with stereo points; it then also gives the
+    // epipolar geometry, E = [t]x R, tied down by the depths as well.
+    std::vector<std::size_t> inliers;
+    for (std::size_t k = 0; k < stat.size(); ++k)
+      if (inl[k]) inliers.push_back(stat[k]);
+    pnp = estimateStaticMotion(in, inliers, options_.ransac_threshold_px / f, options_.ransac_confidence,
+                               options_.min_pnp);
   }
-
-  // Metric camera motion from the static inliers with stereo points; it then also gives the
-  // epipolar geometry, E = [t]x R, tied down by the depths as well.
-  std::vector<cv::Point3d> obj;
-  std::vector<cv::Point2d> img;
-  for (std::size_t k = 0; k < stat.size(); ++k) {
-    const FilterFeature& s = in[stat[k]];
-    if (!inl[k] || !s.p_prev_c) continue;
-    obj.emplace_back(s.p_prev_c->x(), s.p_prev_c->y(), s.p_prev_c->z());
-    img.push_back(cvPt(s.xn_cur));
-  }
-  if (static_cast<int>(obj.size()) >= options_.min_pnp) {
-    cv::Mat rvec, tvec;
-    std::vector<int> pnp_inl;
-    const bool ok = cv::solvePnPRansac(obj, img, I3, cv::noArray(), rvec, tvec, false, 200,
-                                       static_cast<float>(options_.ransac_threshold_px / f), options_.ransac_confidence,
-                                       pnp_inl, cv::SOLVEPNP_ITERATIVE);
-    if (ok && 2 * pnp_inl.size() >= obj.size() && static_cast<int>(pnp_inl.size()) >= options_.min_pnp) {
-      cv::Mat Rcv;
-      cv::Rodrigues(rvec, Rcv);
-      cv::cv2eigen(Rcv, R);
-      cv::cv2eigen(tvec, t);
-      r.pnp_ok = have_motion = true;
-      r.pnp_inliers = static_cast<int>(pnp_inl.size());
-      r.T_c1_c0.linear() = R;
-      r.T_c1_c0.translation() = t;
-      Eigen::Matrix3d tx;
-      tx << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
-      E = tx * R;
-    }
+  if (pnp) {
+    R = pnp->T_c1_c0.linear();
+    t = pnp->T_c1_c0.translation();
+    r.pnp_ok = have_motion = true;
+    r.pnp_inliers = pnp->inliers;
+    r.T_c1_c0 = pnp->T_c1_c0;
+    Eigen::Matrix3d tx;
+    tx << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
+    E = tx * R;
   }
   r.model = MotionModel::kEpipolar;
   r.R_c1_c0 = R;

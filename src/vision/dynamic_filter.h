@@ -81,7 +81,10 @@
 //    fails it kDynamic; features outside regions keep their two-frame class (a drifting
 //    background track is not worth a dropped feature). The front-end also grows the RANSAC
 //    consensus thresholds of E, H and PnP by sqrt(n): with a fixed 1 px, PnP failed its
-//    inlier-ratio check on 10-frame baselines and left near cars to the epipolar test.
+//    inlier-ratio check on 10-frame baselines and left near cars to the epipolar test. It
+//    passes the camera motion over the n frames in as known_motion where it has one (the
+//    chain of the two-frame motions, frontend.h): the static points still tracked n frames
+//    back are mostly far, and their own PnP traded translation for rotation.
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -237,16 +240,20 @@ class DynamicFilter {
  public:
   /// Uses the camera's K to express residuals in pixels; features come undistorted.
   explicit DynamicFilter(const CameraModel& camera, DynamicFilterOptions options = {});
-  FilterResult apply(const std::vector<FilterFeature>& features) const;
+  /// known_motion: the camera motion T_c1_c0 from elsewhere (the front-end's chain of
+  /// two-frame motions on long baselines); it replaces E and PnP in the homography and
+  /// epipolar models (the model choice itself still comes from the static set's flow).
+  FilterResult apply(const std::vector<FilterFeature>& features,
+                     const std::optional<Eigen::Isometry3d>& known_motion = std::nullopt) const;
   const DynamicFilterOptions& options() const { return options_; }
 
  private:
   Eigen::Vector2d toPx(const Eigen::Vector2d& xn) const;
   void testFlow(const std::vector<FilterFeature>& in, FilterResult& r) const;
   void testEpipolar(const std::vector<FilterFeature>& in, const std::vector<std::size_t>& stat,
-                    FilterResult& r) const;
+                    const std::optional<Eigen::Isometry3d>& known, FilterResult& r) const;
   void testPnpInHomography(const std::vector<FilterFeature>& in, const std::vector<std::size_t>& stat,
-                           FilterResult& r) const;
+                           const std::optional<Eigen::Isometry3d>& known, FilterResult& r) const;
   /// Sets d's motion test to the reprojection residual against pi(R P0 + t); false (d
   /// untouched) without a usable stereo point.
   bool reprojectionTest(const FilterFeature& q, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,

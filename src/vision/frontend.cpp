@@ -9,6 +9,7 @@
 
 #include "common/diagnostics.h"
 #include "config/calibration_yaml.h"
+#include "vision/static_motion.h"
 
 namespace canyon::vision {
 namespace {
@@ -80,7 +81,9 @@ void Frontend::reset() {
   propagator_ = MaskPropagator(options_.propagation);
   prev_.clear();
   history_.clear();
+  links_.clear();
   dynamic_age_.clear();
+  since_jump_.clear();
   moving_.clear();
   track_label_.clear();
   last_mask_.release();
@@ -185,7 +188,20 @@ FrontendFrame Frontend::process(const StereoFrame& frame, const cv::Mat& mask,
     }
   }
   FilterResult fr = filter_.apply(in);
-  testBaseline(in, fr.decisions);
+  std::optional<Eigen::Isometry3d> link;  // this frame's metric motion, for the chain
+  if (fr.pnp_ok) {
+    link = fr.T_c1_c0;
+  } else if (fr.model != MotionModel::kNone && options_.baseline_chain && options_.baseline_frames >= 2) {
+    // Zero-flow frames and homography frames without PnP: the same PnP on the static set.
+    std::vector<std::size_t> stat;
+    for (std::size_t i = 0; i < in.size(); ++i)
+      if (in[i].has_prev && in[i].region == 0) stat.push_back(i);
+    const DynamicFilterOptions& fo = options_.filter;
+    if (auto m = estimateStaticMotion(in, stat, fo.ransac_threshold_px / (0.5 * (left_.fx() + left_.fy())),
+                                      fo.ransac_confidence, fo.min_pnp))
+      link = m->T_c1_c0;
+  }
+  testBaseline(in, fr.decisions, out.baselines, link);
   objectLevelTest(fr.decisions, options_.filter);  // step 5 (off unless filter.object_test)
   out.model = fr.model;
   out.pnp_ok = fr.pnp_ok;
@@ -194,7 +210,8 @@ FrontendFrame Frontend::process(const StereoFrame& frame, const cv::Mat& mask,
   // 7: output and bookkeeping for the next frame.
   std::unordered_map<uint64_t, PrevObs> next_prev;
   std::unordered_map<uint64_t, HistObs> next_hist;
-  std::unordered_map<uint64_t, int> next_age;
+  std::unordered_map<uint64_t, HoldState> next_age;
+  std::unordered_map<uint64_t, int> next_since;
   std::unordered_set<uint64_t> next_moving;
   std::vector<uint64_t> drop;
   out.features.resize(tracks.size());
@@ -221,16 +238,30 @@ FrontendFrame Frontend::process(const StereoFrame& frame, const cv::Mat& mask,
       p = {m.px_right, true, m.p_c0, m.depth_sigma_m, true};
     }
     const FeatureDecision& d = o.decision;
+    // The hold: a track confirmed dynamic dynamic_hold_min_run times stays dynamic for
+    // dynamic_hold_frames while its tests pass. One failed step alone does not start it: a
+    // single failed step followed by static-consistent ones is as often a slipped track as a
+    // pause.
+    const auto a = dynamic_age_.find(t.id);
     if (d.cls == FeatureClass::kDynamic) {
-      next_age[t.id] = 0;
-    } else if (const auto a = dynamic_age_.find(t.id); a != dynamic_age_.end()) {
-      const int age = a->second + 1;
-      if (d.cls == FeatureClass::kCandidateKept && age <= options_.dynamic_hold_frames) {
+      // A flag by the long baseline alone is motion accumulated over steps that each passed
+      // (with the rebase the baseline starts after the last failed step): it confirms by itself.
+      const bool accumulated = options_.baseline_rebase && !d.twoFrameFailed() && d.baseline.failed();
+      const int weight = accumulated ? options_.dynamic_hold_min_run : 1;
+      next_age[t.id] = {0, (a != dynamic_age_.end() ? a->second.run : 0) + weight};
+    } else if (a != dynamic_age_.end()) {
+      const int age = a->second.age + 1;
+      if (d.cls == FeatureClass::kCandidateKept && age <= options_.dynamic_hold_frames &&
+          a->second.run >= options_.dynamic_hold_min_run) {
         o.decision.cls = FeatureClass::kDynamic;
         o.held = true;
       }
-      if (age <= options_.dynamic_hold_frames) next_age[t.id] = age;
+      if (age <= options_.dynamic_hold_frames) next_age[t.id] = {age, a->second.run};
     }
+    // Frames since the last step that failed a two-frame test (baseline_rebase).
+    if (d.twoFrameFailed()) next_since[t.id] = 0;
+    else if (const auto j = since_jump_.find(t.id); j != since_jump_.end() && j->second < options_.baseline_frames)
+      next_since[t.id] = j->second + 1;
     if (d.twoFrameFailed() || (o.region && d.baseline.failed()) || d.object_failed || o.held)
       next_moving.insert(t.id);
     const bool gone = (options_.drop_outliers && o.decision.cls == FeatureClass::kOutlier) ||
@@ -243,7 +274,8 @@ FrontendFrame Frontend::process(const StereoFrame& frame, const cv::Mat& mask,
   }
   if (options_.baseline_frames >= 2) {
     history_.push_back(std::move(next_hist));
-    while (static_cast<int>(history_.size()) > options_.baseline_frames) history_.pop_front();
+    links_.push_back(link);
+    while (static_cast<int>(history_.size()) > options_.baseline_frames) history_.pop_front(), links_.pop_front();
   }
   if (fresh) {
     propagator_.reset(out.mask, anchors);
@@ -254,13 +286,16 @@ FrontendFrame Frontend::process(const StereoFrame& frame, const cv::Mat& mask,
   tracker_.drop(drop);
   prev_ = std::move(next_prev);
   dynamic_age_ = std::move(next_age);
+  since_jump_ = std::move(next_since);
   moving_ = std::move(next_moving);
   out.timing.filter_ms = msSince(t_filter);
   out.timing.total_ms = msSince(t_start);
   return out;
 }
 
-void Frontend::testBaseline(const std::vector<FilterFeature>& in, std::vector<FeatureDecision>& decisions) const {
+void Frontend::testBaseline(const std::vector<FilterFeature>& in, std::vector<FeatureDecision>& decisions,
+                            std::vector<BaselineMotion>& motions,
+                            const std::optional<Eigen::Isometry3d>& link) const {
   const int n_hist = static_cast<int>(history_.size());
   const int max_age = std::min(options_.baseline_frames, n_hist);
   if (max_age < 2) return;
@@ -271,7 +306,14 @@ void Frontend::testBaseline(const std::vector<FilterFeature>& in, std::vector<Fe
   std::vector<bool> wanted(max_age + 1, false);
   for (std::size_t i = 0; i < in.size(); ++i) {
     if (!in[i].has_prev) continue;
-    for (int a = max_age; a >= 2; --a)
+    // With baseline_rebase, no older than the track's last step that failed a two-frame test:
+    // that step was judged (flagged) in its own frame, and a track that slipped once (a KLT
+    // jump at an outline, a new corner's first step) would otherwise fail every baseline
+    // spanning the slip; a mover keeps accumulating motion after it.
+    int oldest = max_age;
+    if (options_.baseline_rebase)
+      if (const auto j = since_jump_.find(in[i].id); j != since_jump_.end()) oldest = std::min(oldest, j->second + 1);
+    for (int a = oldest; a >= 2; --a)
       if (hist(a).count(in[i].id)) {
         age[i] = a;
         break;
@@ -306,7 +348,19 @@ void Frontend::testBaseline(const std::vector<FilterFeature>& in, std::vector<Fe
     fo.reprojection_threshold_px *= g;
     fo.motion_threshold_px *= g;
     fo.ransac_threshold_px *= g;  // the consensus of E, H and PnP over the same noise
-    const FilterResult fr = DynamicFilter(left_, fo).apply(far);
+    // The camera motion over the a frames: the two-frame motions chained where every frame has
+    // one. Each was fitted on that frame's whole static set, near points included; the static
+    // points still tracked a frames back are mostly the far ones, whose PnP can trade a
+    // sideways or vertical translation for a small rotation (0.1-0.5 m on the simulator),
+    // an error that grows like 1/Z on near objects (docs/vision.md).
+    std::optional<Eigen::Isometry3d> chain;
+    if (options_.baseline_chain && link) {
+      chain = *link;
+      for (int k = n_hist - 1; k > n_hist - a && chain; --k)
+        chain = links_[k] ? std::optional<Eigen::Isometry3d>(*chain * *links_[k]) : std::nullopt;
+    }
+    const FilterResult fr = DynamicFilter(left_, fo).apply(far, chain);
+    motions.push_back({a, fr.model, fr.pnp_ok, chain.has_value(), fr.T_c1_c0, fr.static_count});
     for (std::size_t i = 0; i < in.size(); ++i)
       if (age[i] == a) combineBaseline(decisions[i], fr.decisions[i], fr.model, a);
   }

@@ -17,11 +17,14 @@
 //                                    last frame's stereo points for the metric motion test;
 //                                    then the same tests over the track's last
 //                                    baseline_frames frames (dynamic_filter.h, step 4), the
-//                                    camera motion over them from the static set, limits
-//                                    from the static set's residual spread;
+//                                    camera motion over them the chain of the two-frame
+//                                    motions (baseline_chain), limits from the static set's
+//                                    residual spread; a track's baseline starts after its
+//                                    last failed step (baseline_rebase);
 //  7. bookkeeping                    outliers stop being tracked (drop_outliers); dynamic
 //                                    features are kept tracked but flagged, so their motion
-//                                    steers the mask and the flags stay visible.
+//                                    steers the mask and the flags stay visible; a track
+//                                    confirmed twice is held dynamic (dynamic_hold_*).
 // The tracker's own RANSAC is off here: the dynamic filter is the geometric check, because
 // a RANSAC over all features would silently remove the moving ones before they are judged.
 #include <cmath>
@@ -68,9 +71,20 @@ struct FrontendOptions {
   int dynamic_hold_frames = 10;   ///< a confirmed-dynamic track stays dynamic this many
                                   ///< frames while still inside a region (a walker's planted
                                   ///< foot, a car pausing), frames
+  int dynamic_hold_min_run = 2;   ///< the hold needs this many two-frame flags within one
+                                  ///< hold episode, or one long-baseline flag (1: any flag
+                                  ///< starts it; the held false flags on parked cars were
+                                  ///< mostly single slips)
+  bool baseline_rebase = true;    ///< the long baseline starts no earlier than the track's
+                                  ///< last step that failed a two-frame test
   int baseline_frames = 10;       ///< long-baseline test over up to this many frames (a track
                                   ///< of age a in [2, baseline_frames] uses its observation a
                                   ///< frames back); < 2: two-frame tests only
+  bool baseline_chain = true;     ///< the long-baseline camera motion is the chain of the
+                                  ///< two-frame PnP motions (where each frame has one), not a
+                                  ///< PnP over the baseline: the static points that survive
+                                  ///< 10 frames are the far ones, whose PnP trades translation
+                                  ///< for rotation (docs/vision.md)
   double baseline_noise_sigmas = 3.0;  ///< its limits: at least this many robust sigmas of
                                        ///< the static set's residuals on that baseline
   bool labels_by_track = true;    ///< between masks, a track seen on the last fresh mask keeps
@@ -100,6 +114,16 @@ struct FrameFeature {
   bool usable() const { return vision::usable(decision.cls); }
 };
 
+/// The camera motion a long-baseline test used (evaluation: compare it with the truth).
+struct BaselineMotion {
+  int frames = 0;                   ///< baseline in frames
+  MotionModel model = MotionModel::kNone;
+  bool pnp_ok = false;              ///< T_c1_c0 is metric
+  bool chained = false;             ///< T_c1_c0 is the chain of two-frame motions
+  Eigen::Isometry3d T_c1_c0 = Eigen::Isometry3d::Identity();  ///< current camera <- a frames back
+  int static_count = 0;
+};
+
 struct FrontendTiming {
   double track_ms = 0, stereo_ms = 0, filter_ms = 0, mask_ms = 0, total_ms = 0;
 };
@@ -116,6 +140,7 @@ struct FrontendFrame {
   TrackerStats tracker;
   int stereo_matches = 0;
   std::vector<FrameFeature> features;
+  std::vector<BaselineMotion> baselines;  ///< the long-baseline tests run this frame
   FrontendTiming timing;
   int count(FeatureClass c) const;
 };
@@ -168,12 +193,21 @@ class Frontend {
     bool has_point = false;
   };
   /// Runs the long-baseline tests and records them in out.features[i].decision.
-  void testBaseline(const std::vector<FilterFeature>& in, std::vector<FeatureDecision>& decisions) const;
+  /// link: this frame's two-frame metric motion (nullopt: none), the last link of the chain.
+  void testBaseline(const std::vector<FilterFeature>& in, std::vector<FeatureDecision>& decisions,
+                    std::vector<BaselineMotion>& motions, const std::optional<Eigen::Isometry3d>& link) const;
 
   DynamicFilter far_filter_;                       ///< the filter with noise_sigmas for step 4
   std::deque<std::unordered_map<uint64_t, HistObs>> history_;  ///< back(): the previous frame
+  /// Beside history_: the two-frame metric motion into that frame from the one before it.
+  std::deque<std::optional<Eigen::Isometry3d>> links_;
   std::unordered_map<uint64_t, PrevObs> prev_;
-  std::unordered_map<uint64_t, int> dynamic_age_;  ///< frames since last confirmed dynamic
+  struct HoldState {
+    int age = 0;  ///< frames since last confirmed dynamic
+    int run = 0;  ///< confirmations since the track last left the hold
+  };
+  std::unordered_map<uint64_t, HoldState> dynamic_age_;
+  std::unordered_map<uint64_t, int> since_jump_;   ///< frames since the track's last failed step
   std::unordered_set<uint64_t> moving_;             ///< ids whose last test found motion
   std::unordered_map<uint64_t, uint8_t> track_label_;  ///< label of each track on the last fresh mask
   cv::Mat last_mask_;
