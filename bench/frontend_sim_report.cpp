@@ -13,6 +13,9 @@
 //                                             baseline_chain)
 //       [--no-rebase] [--hold-run N] [--hold N]  (FrontendOptions::baseline_rebase,
 //                                             dynamic_hold_min_run, dynamic_hold_frames)
+//       [--support R] [--support-fraction F] [--support-peers N]
+//                                            (FrontendOptions::region_support_ratio, _fraction,
+//                                             _min_peers; --support 0: off)
 //       [--object-test] [--object-min-z Z] [--object-min-features N]
 //                                            (DynamicFilterOptions::object_test, object_min_z, _min_features)
 //       [--dump FILE]                        (one CSV row per observation: truth, distance to
@@ -62,6 +65,8 @@ struct Args {
   double sigmas = -1, sigmas2 = -1;
   bool chain = true, rebase = true;
   int hold_run = -1, hold = -1;
+  double support = -1, support_fraction = -1;
+  int support_peers = -1;
   bool track_labels = true, reprojection_decides = true, both_ways = true, anisotropic = true;
   std::string dump;  // per-observation CSV for analysis
   std::string motion_dump;  // per-motion CSV against the truth
@@ -202,6 +207,9 @@ int main(int argc, char** argv) {
     else if (k == "--no-chain") a.chain = false;
     else if (k == "--no-rebase") a.rebase = false;
     else if (k == "--hold-run") a.hold_run = std::stoi(val());
+    else if (k == "--support") a.support = std::stod(val());
+    else if (k == "--support-fraction") a.support_fraction = std::stod(val());
+    else if (k == "--support-peers") a.support_peers = std::stoi(val());
     else if (k == "--hold") a.hold = std::stoi(val());
     else if (k == "--epipolar-decides") a.reprojection_decides = false;
     else if (k == "--forward-only") a.both_ways = false;
@@ -232,6 +240,9 @@ int main(int argc, char** argv) {
     fo.baseline_chain = a.chain;
     fo.baseline_rebase = a.rebase;
     if (a.hold_run >= 0) fo.dynamic_hold_min_run = a.hold_run;
+    if (a.support >= 0) fo.region_support_ratio = a.support;
+    if (a.support_fraction >= 0) fo.region_support_fraction = a.support_fraction;
+    if (a.support_peers >= 0) fo.region_support_min_peers = a.support_peers;
     if (a.hold >= 0) fo.dynamic_hold_frames = a.hold;
     fo.filter.reprojection_decides = a.reprojection_decides;
     fo.filter.reprojection_both_ways = a.both_ways;

@@ -24,6 +24,20 @@ uint8_t labelAt(const cv::Mat& mask, const cv::Point2f& p) {
   return mask.at<uchar>(y, x);
 }
 
+// The largest residual of a decision's two-frame and long-baseline tests in units of their
+// limits (0 where none ran).
+double limitRatio(const FeatureDecision& d) {
+  double r = 0.0;
+  auto add = [&r](double px, double limit) {
+    if (std::isfinite(px) && std::isfinite(limit) && limit > 0.0) r = std::max(r, px / limit);
+  };
+  add(d.epipolar_px, d.epipolar_limit_px);
+  add(d.motion_px, d.motion_limit_px);
+  add(d.baseline.epipolar_px, d.baseline.epipolar_limit_px);
+  add(d.baseline.motion_px, d.baseline.motion_limit_px);
+  return r;
+}
+
 }  // namespace
 
 const char* toString(MaskSource s) {
@@ -88,6 +102,31 @@ void Frontend::reset() {
   track_label_.clear();
   last_mask_.release();
   R_ck_kf_.reset();
+}
+
+std::vector<std::size_t> applyRegionSupport(std::vector<FrameFeature>& features, const FrontendOptions& o) {
+  std::vector<std::size_t> promoted;
+  if (o.region_support_ratio <= 0.0) return promoted;
+  std::unordered_map<uint8_t, std::pair<int, int>> per_region;  // flagged, all
+  for (const FrameFeature& f : features)
+    if (f.region) {
+      auto& c = per_region[f.region];
+      c.first += f.cls() == FeatureClass::kDynamic;
+      ++c.second;
+    }
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    FrameFeature& f = features[i];
+    if (!f.region || f.cls() != FeatureClass::kCandidateKept) continue;
+    const auto [flagged, all] = per_region[f.region];
+    const int peers = all - 1;  // flagged ones are all peers: f itself is not flagged
+    if (peers < o.region_support_min_peers || flagged < o.region_support_fraction * peers ||
+        limitRatio(f.decision) < o.region_support_ratio)
+      continue;
+    f.decision.cls = FeatureClass::kDynamic;
+    f.region_supported = true;
+    promoted.push_back(i);
+  }
+  return promoted;
 }
 
 FrontendFrame Frontend::process(const StereoFrame& frame, const cv::Mat& mask,
@@ -272,6 +311,12 @@ FrontendFrame Frontend::process(const StereoFrame& frame, const cv::Mat& mask,
       next_hist.emplace(t.id, HistObs{t.xn, p.p_c, p.depth_sigma_m, p.has_point});
     }
   }
+  for (const std::size_t i : applyRegionSupport(out.features, options_))  // flags added
+    if (options_.drop_dynamic) {
+      drop.push_back(out.features[i].id);
+      next_prev.erase(out.features[i].id);
+      next_hist.erase(out.features[i].id);
+    }
   if (options_.baseline_frames >= 2) {
     history_.push_back(std::move(next_hist));
     links_.push_back(link);

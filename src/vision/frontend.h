@@ -24,7 +24,9 @@
 //  7. bookkeeping                    outliers stop being tracked (drop_outliers); dynamic
 //                                    features are kept tracked but flagged, so their motion
 //                                    steers the mask and the flags stay visible; a track
-//                                    confirmed twice is held dynamic (dynamic_hold_*).
+//                                    confirmed twice is held dynamic (dynamic_hold_*); a
+//                                    candidate of a mostly flagged region is flagged at half
+//                                    its limit (region_support_*, applyRegionSupport).
 // The tracker's own RANSAC is off here: the dynamic filter is the geometric check, because
 // a RANSAC over all features would silently remove the moving ones before they are judged.
 #include <cmath>
@@ -75,6 +77,12 @@ struct FrontendOptions {
                                   ///< hold episode, or one long-baseline flag (1: any flag
                                   ///< starts it; the held false flags on parked cars were
                                   ///< mostly single slips)
+  double region_support_ratio = 0.5;   ///< a candidate in a region where >= region_support_
+                                       ///< fraction of the >= region_support_min_peers other
+                                       ///< features are flagged is flagged at this share of its
+                                       ///< limit (0: off)
+  double region_support_fraction = 2.0 / 3.0;
+  int region_support_min_peers = 3;
   bool baseline_rebase = true;    ///< the long baseline starts no earlier than the track's
                                   ///< last step that failed a two-frame test
   int baseline_frames = 10;       ///< long-baseline test over up to this many frames (a track
@@ -109,6 +117,7 @@ struct FrameFeature {
   Eigen::Vector3d p_c = Eigen::Vector3d::Zero();        ///< stereo point, left camera frame, m
   uint8_t region = 0;                                   ///< mask label (0: outside)
   bool held = false;                                    ///< dynamic by dynamic_hold_frames
+  bool region_supported = false;                        ///< dynamic by region support
   FeatureDecision decision;                             ///< class, residuals, reason
   FeatureClass cls() const { return decision.cls; }
   bool usable() const { return vision::usable(decision.cls); }
@@ -144,6 +153,13 @@ struct FrontendFrame {
   FrontendTiming timing;
   int count(FeatureClass c) const;
 };
+
+/// Region support (step 7 of process): a candidate-kept feature in a region where at least
+/// region_support_fraction of its >= region_support_min_peers fellow features are flagged
+/// dynamic, and whose largest test residual reaches region_support_ratio of its limit, is
+/// flagged too (region_supported). The object is moving; a far car moving along the line of
+/// sight leaves most of its features just under the limits. Returns the indices flagged.
+std::vector<std::size_t> applyRegionSupport(std::vector<FrameFeature>& features, const FrontendOptions& options);
 
 /// Called on keyframes without a caller-given mask: returns the detector's mask for the frame.
 using MaskProvider = std::function<std::optional<cv::Mat>(const StereoFrame&)>;

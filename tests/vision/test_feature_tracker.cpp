@@ -7,6 +7,7 @@
 
 #include "common/data_paths.h"
 #include "vision/feature_tracker.h"
+#include "frontend_test_scene.h"
 
 using namespace canyon;
 using namespace canyon::vision;
@@ -27,14 +28,7 @@ std::optional<std::vector<cv::Mat>> kittiSequence() {
   return seq;
 }
 
-cv::Mat texture(cv::Size s, unsigned seed) {
-  cv::Mat m(s, CV_8U);
-  cv::theRNG().state = seed;
-  cv::randu(m, 0, 255);
-  cv::GaussianBlur(m, m, cv::Size(9, 9), 2.5);
-  cv::normalize(m, m, 0, 255, cv::NORM_MINMAX);
-  return m;
-}
+cv::Mat texture(cv::Size s, unsigned seed) { return test::texture(s, seed, 9, 2.5); }
 
 }  // namespace
 

@@ -7,22 +7,13 @@
 #include "common/diagnostics.h"
 #include "config/calibration_yaml.h"
 #include "vision/frontend.h"
+#include "frontend_test_scene.h"
 
 using namespace canyon;
 using namespace canyon::vision;
+using namespace canyon::vision::test;
 
 namespace {
-
-cv::Mat texture(cv::Size s, unsigned seed) {
-  cv::Mat m(s, CV_8U);
-  cv::theRNG().state = seed;
-  cv::randu(m, 0, 255);
-  cv::GaussianBlur(m, m, cv::Size(7, 7), 2.0);
-  cv::normalize(m, m, 0, 255, cv::NORM_MINMAX);
-  return m;
-}
-
-const CameraModel kCam(320, 240, 300, 300, 160, 120, DistortionModel::kNone, {});
 
 // Still background with a textured 60x60 "object" moving 3 px per frame to the right.
 StereoFrame sceneFrame(int i, cv::Rect* box) {

@@ -5,22 +5,14 @@
 #include <opencv2/imgproc.hpp>
 
 #include "vision/frontend.h"
+#include "frontend_test_scene.h"
 
 using namespace canyon;
 using namespace canyon::vision;
+using namespace canyon::vision::test;
 
 namespace {
 
-cv::Mat texture(cv::Size s, unsigned seed) {
-  cv::Mat m(s, CV_8U);
-  cv::theRNG().state = seed;
-  cv::randu(m, 0, 255);
-  cv::GaussianBlur(m, m, cv::Size(7, 7), 2.0);
-  cv::normalize(m, m, 0, 255, cv::NORM_MINMAX);
-  return m;
-}
-
-const CameraModel kCam(320, 240, 300, 300, 160, 120, DistortionModel::kNone, {});
 constexpr double kStep = 0.05, kBaseline = 0.1;  // m of sideways motion per frame; stereo baseline, m
 
 // Two fronto-parallel planes: the near one (5 m) covers the left part, the far one (10 m)

@@ -5,22 +5,13 @@
 #include <opencv2/imgproc.hpp>
 
 #include "vision/frontend.h"
+#include "frontend_test_scene.h"
 
 using namespace canyon;
 using namespace canyon::vision;
+using namespace canyon::vision::test;
 
 namespace {
-
-cv::Mat texture(cv::Size s, unsigned seed) {
-  cv::Mat m(s, CV_8U);
-  cv::theRNG().state = seed;
-  cv::randu(m, 0, 255);
-  cv::GaussianBlur(m, m, cv::Size(7, 7), 2.0);
-  cv::normalize(m, m, 0, 255, cv::NORM_MINMAX);
-  return m;
-}
-
-const CameraModel kCam(320, 240, 300, 300, 160, 120, DistortionModel::kNone, {});
 
 // Still camera and background. Object A (masked) jumps 4 px once, into frame 3, and then
 // stands: one slipped step, as a track sliding at an outline shows it. Object B (masked)

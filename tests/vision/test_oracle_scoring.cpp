@@ -13,23 +13,15 @@
 #include "vision/feature_scoring.h"
 #include "vision/frontend.h"
 #include "vision/oracle_detector.h"
+#include "frontend_test_scene.h"
 
 using namespace canyon;
 using namespace canyon::vision;
+using namespace canyon::vision::test;
 namespace fs = std::filesystem;
 
 namespace {
 
-cv::Mat texture(cv::Size s, unsigned seed) {
-  cv::Mat m(s, CV_8U);
-  cv::theRNG().state = seed;
-  cv::randu(m, 0, 255);
-  cv::GaussianBlur(m, m, cv::Size(7, 7), 2.0);
-  cv::normalize(m, m, 0, 255, cv::NORM_MINMAX);
-  return m;
-}
-
-const CameraModel kCam(320, 240, 300, 300, 160, 120, DistortionModel::kNone, {});
 constexpr uint16_t kMover = 7, kParked = 9, kPerson = 12;
 
 // Still camera: a textured box (object 7, moving car) moving 3 px per frame to the right, a
