@@ -131,15 +131,18 @@ bool InertialModel::zeroVelocity(const EpochState& s) const {
 }
 
 std::optional<std::pair<Eigen::Quaterniond, Eigen::Vector3d>> InertialModel::staticAnchor(GpsTime t) const {
-  if (opt_.anchor_max_age_s <= 0.0) return std::nullopt;
-  if (samples_.empty()) return std::nullopt;
+  if (opt_.anchor_max_age_s <= 0.0 || samples_.empty()) return std::nullopt;
   const int64_t t0 = std::max(samples_.front().stamp_ns, t.ns - static_cast<int64_t>(opt_.anchor_max_age_s * 1e9));
   const imu::ImuSamples recent = imu::sliceImu(samples_, t0, t.ns);
   const std::vector<imu::StationaryInterval> still = imu::detectStationary(recent);
   if (still.empty()) return std::nullopt;
   const imu::StationaryInterval& last = still.back();
-  std::size_t begin = last.begin;
-  while (recent[last.end - 1].stamp_ns - recent[begin].stamp_ns > 30'000'000'000LL) ++begin;
+  // Its last 30 s at most: enough to average the gyro noise, short enough for the bias to hold.
+  const auto first = std::lower_bound(recent.begin() + static_cast<std::ptrdiff_t>(last.begin),
+                                      recent.begin() + static_cast<std::ptrdiff_t>(last.end),
+                                      recent[last.end - 1].stamp_ns - 30'000'000'000LL,
+                                      [](const imu::ImuSample& x, int64_t ts) { return x.stamp_ns < ts; });
+  const auto begin = static_cast<std::size_t>(first - recent.begin());
   imu::AlignmentOptions ao;
   ao.latitude = frame_->origin().lat;
   const auto a = imu::alignStatic(recent, begin, last.end, ao);
@@ -157,12 +160,6 @@ std::optional<InertialInit> InertialModel::initInMotion(GpsTime t, const Eigen::
                                                         const std::optional<Eigen::Vector3d>& v_prev_e,
                                                         double dt) const {
   if (!frame_ || v_e.norm() < opt_.init_speed_mps) return std::nullopt;
-  const double span = v_prev_e && dt > 0.0 ? dt : 0.2;
-  Eigen::Vector3d f_b, w_b;
-  if (!meanImu(samples_, t.ns - static_cast<int64_t>(span * 1e9), t.ns, f_b, w_b)) return std::nullopt;
-  const Eigen::Vector3d a_w = v_prev_e && dt > 0.0 ? Eigen::Vector3d(frame_->R_w_e() * (v_e - *v_prev_e) / dt)
-                                                   : Eigen::Vector3d::Zero();
-  const Eigen::Vector3d f_w = a_w - frame_->gravity(Eigen::Vector3d::Zero());
   const Eigen::Vector3d v_w = frame_->R_w_e() * v_e;
   InertialInit init;
   if (const auto anchor = staticAnchor(t)) {
@@ -174,6 +171,12 @@ std::optional<InertialInit> InertialModel::initInMotion(GpsTime t, const Eigen::
     init.tilt_sigma_deg = opt_.anchor_tilt_sigma_deg;
     return init;
   }
+  const double span = v_prev_e && dt > 0.0 ? dt : 0.2;
+  Eigen::Vector3d f_b, w_b;
+  if (!meanImu(samples_, t.ns - static_cast<int64_t>(span * 1e9), t.ns, f_b, w_b)) return std::nullopt;
+  const Eigen::Vector3d a_w = v_prev_e && dt > 0.0 ? Eigen::Vector3d(frame_->R_w_e() * (v_e - *v_prev_e) / dt)
+                                                   : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d f_w = a_w - frame_->gravity(Eigen::Vector3d::Zero());
   init.q_w_b = Eigen::Quaterniond(triad(f_b, Eigen::Vector3d::UnitX(), f_w, v_w)).normalized();
   if (static_gyro_bias_) init.bias.gyro = *static_gyro_bias_;
   init.gyro_bias_sigma = static_gyro_bias_ ? opt_.init_static_gyro_bias_sigma : opt_.init_gyro_bias_sigma;
