@@ -116,6 +116,7 @@ void RtkEstimator::updateArcs(const gnss::SdEpoch& sd, double dt) {
     }
     cmp_.update(s.sat, s.band, sd.time, s.rover_code_m, s.rover_phase_cyc * s.wavelength_m,
                 slipped[{s.sat, s.band}], d_iono);
+    cmp_.observeCn0(s.sat, s.band, s.el, s.cn0_dbhz);
   }
 }
 

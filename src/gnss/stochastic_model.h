@@ -25,6 +25,7 @@
 #include <map>
 #include <string>
 
+#include "gnss/cn0_template.h"
 #include "gnss/observation.h"
 
 namespace canyon::gnss {
@@ -40,7 +41,14 @@ struct StochasticOptions {
   bool cmp_weights_phase = false;  ///< apply the CMP term to the phase too (scaled by phase/code ratio)
   int cmp_window = 10;             ///< epochs in the running window
   double cmp_max_gap_s = 5.0;      ///< larger gaps restart the arc's statistics
-  double cn0_ref_dbhz = 45.0;      ///< > 0: scale variances by 10^((cn0_ref - cn0)/10) when cn0 < cn0_ref
+  // C/N0 weighting, under both models: variances x 10^((d - tolerance) / slope) for a deficit d
+  // (dB) below the learned LOS C/N0 of the signal's system, band and elevation (cn0_template.h)
+  // beyond the tolerance; 1 otherwise and while the template is still learning.
+  bool cn0_weighting = true;
+  double cn0_tolerance_db = 2.0;   ///< LOS scatter (Septentrio open sky: 90 % within +-4 dB of the fit)
+  double cn0_slope_db = 10.0;      ///< 10: variance ~ 1 / (C/N0), the thermal-noise law
+  bool cn0_weights_phase = true;   ///< the C/N0 factor also weights the phase (an NLOS path delays both)
+  Cn0TemplateOptions cn0_template;
 };
 
 /// The elevation-only variance of the paper: sigma0^2 above 30 deg, sigma0^2/sin^2(el) below.
@@ -49,7 +57,7 @@ double elevationVariance(double sigma0, double el_rad);
 /// Per (satellite, signal) running statistics of code-minus-phase.
 class CmpTracker {
  public:
-  explicit CmpTracker(StochasticOptions opt = {}) : opt_(opt) {}
+  explicit CmpTracker(StochasticOptions opt = {}) : opt_(opt), cn0_(opt.cn0_template) {}
 
   /// Feeds one epoch's code and phase of a signal. `iono_free_dcmp`: when the caller has a second
   /// frequency it passes dI (m, on this signal) to remove; otherwise NaN and the trend is removed.
@@ -64,6 +72,8 @@ class CmpTracker {
   /// Code variance for this satellite/signal under the configured model, m^2.
   double codeVariance(SatId sat, char band, double el_rad, double cn0_dbhz) const;
   double phaseVariance(SatId sat, char band, double el_rad, double cn0_dbhz) const;
+  /// Feeds one signal's rover C/N0 to the learned LOS template of the C/N0 weighting.
+  void observeCn0(SatId sat, char band, double el_rad, double cn0_dbhz) { cn0_.observe(sat.sys, band, el_rad, cn0_dbhz); }
 
  private:
   struct Arc {
@@ -73,10 +83,11 @@ class CmpTracker {
     double indicator = kNaN;
     std::deque<double> window;  // raw dCMP (trend removal) or iono-free dCMP
   };
-  double cn0Factor(double cn0) const;
+  double cn0Factor(SatId sat, char band, double el, double cn0) const;
   double cmpExtraVariance(const Arc& a) const;
   StochasticOptions opt_;
   std::map<std::pair<SatId, char>, Arc> arcs_;
+  Cn0Template cn0_;
 };
 
 StochasticModel parseStochasticModel(const std::string& s);  ///< throws UsageError

@@ -108,7 +108,12 @@ void SolveConfig::bind(config::Registry& r) {
   r.add("ins.zupt_sigma_mps", ins.zupt_sigma_mps, "m/s", "sigma of a zero-velocity update");
   r.add("ins.zupt_max_speed_mps", ins.zupt_max_speed_mps, "m/s", "no zero-velocity update above this predicted speed");
   r.add("rtk.cmp_weights_phase", rtk.stochastic.cmp_weights_phase, "CMP term also weights the phase");
-  r.add("rtk.cn0_ref_dbhz", rtk.stochastic.cn0_ref_dbhz, "dB-Hz", "variances x 10^((ref - C/N0)/10) below this C/N0; 0 off");
+  r.add("rtk.cn0_weighting", rtk.stochastic.cn0_weighting, "weight by the deficit below the learned LOS C/N0");
+  r.add("rtk.cn0_tolerance_db", rtk.stochastic.cn0_tolerance_db, "dB", "deficits up to this weigh 1");
+  r.add("rtk.cn0_slope_db", rtk.stochastic.cn0_slope_db, "dB", "variances x 10^((deficit - tolerance)/slope)");
+  r.add("rtk.cn0_weights_phase", rtk.stochastic.cn0_weights_phase, "the C/N0 factor also weights the phase");
+  r.add("rtk.cn0_rolloff_db", rtk.stochastic.cn0_template.rolloff_db, "dB", "LOS C/N0 loss from zenith to horizon");
+  r.add("rtk.cn0_quantile", rtk.stochastic.cn0_template.quantile, "", "quantile of the learned zenith C/N0");
 }
 
 void SolveConfig::applyDataset() {

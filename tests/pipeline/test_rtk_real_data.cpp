@@ -95,6 +95,26 @@ TEST(RtkRealData, SeptentrioStaticFixesAndStaysWithinACentimetre) {
   EXPECT_LT(f.max_err, 0.03);
 }
 
+// The C/N0 weighting measures each signal against the LOS C/N0 learned for its system, band and
+// elevation. On this open-sky receiver, where every signal is LOS whatever its C/N0 (band medians
+// 33-46 dB-Hz), it must leave the solution as good as without it. A fixed 45 dB-Hz reference did
+// not: it down-weighted the clean L2W and low signals and took the 3D RMS from 2.5 to 4.3 mm.
+TEST(RtkRealData, Cn0WeightingCostsNothingUnderOpenSky) {
+  auto s = septentrio();
+  if (!s) GTEST_SKIP() << "skipped: data not found";
+  Diagnostics diag;
+  const pipeline::GnssInputs in = pipeline::loadGnssInputs(s->cfg, diag);
+  ASSERT_TRUE(s->cfg.rtk.stochastic.cn0_weighting);
+  Collect on, off;
+  pipeline::runRtk(s->cfg, in, on);
+  s->cfg.rtk.stochastic.cn0_weighting = false;
+  pipeline::runRtk(s->cfg, in, off);
+  const Figures f_on = score(on.epochs, s->rover_truth), f_off = score(off.epochs, s->rover_truth);
+  EXPECT_GE(f_on.fix_rate, f_off.fix_rate);
+  EXPECT_LT(f_on.mean_err, 1.15 * f_off.mean_err) << f_on.mean_err << " against " << f_off.mean_err;
+  EXPECT_LT(f_on.max_err, 1.15 * f_off.max_err) << f_on.max_err << " against " << f_off.max_err;
+}
+
 // The dense window solver (default) and ceres::Solve minimize the same factors: the same epochs
 // fix, at the same positions to well under a millimetre.
 TEST(RtkRealData, DenseAndCeresSolversAgree) {
