@@ -147,6 +147,12 @@ void SolveConfig::validate() const {
   if (spp_filter.velocity_noise_mps2 <= 0.0) throw UsageError("spp.filter_velocity_noise must be positive");
   if (spp.isb_window < 1) throw UsageError("spp.isb_window must be at least 1");
   if (spp.max_iterations < 1) throw UsageError("spp.max_iterations must be at least 1");
+  const auto& st = rtk.stochastic;
+  if (!(st.cn0_slope_db > 0.0)) throw UsageError("rtk.cn0_slope_db must be positive");
+  if (!(st.cn0_tolerance_db >= 0.0)) throw UsageError("rtk.cn0_tolerance_db must not be negative");
+  if (!(st.cn0_template.quantile > 0.0 && st.cn0_template.quantile < 1.0))
+    throw UsageError("rtk.cn0_quantile must be in (0, 1)");
+  if (!(st.cn0_template.rolloff_db >= 0.0)) throw UsageError("rtk.cn0_rolloff_db must not be negative");
 }
 
 unsigned SolveConfig::systemsMask() const {

@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <string>
+
 #include "common/diagnostics.h"
 #include "pipeline/solve_config.h"
 
@@ -72,6 +75,28 @@ TEST(SolveConfig, ValidateNamesTheKey) {
   cfg.elevation_mask_deg = 10;
   cfg.systems = {"X"};
   EXPECT_THROW(cfg.validate(), UsageError);
+}
+
+TEST(SolveConfig, Cn0WeightingKeysAreChecked) {
+  const auto names = [](void (*spoil)(SolveConfig&)) {
+    SolveConfig cfg;
+    spoil(cfg);
+    try {
+      cfg.validate();
+    } catch (const UsageError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(names([](SolveConfig& c) { c.rtk.stochastic.cn0_slope_db = 0.0; }).find("rtk.cn0_slope_db"), std::string::npos);
+  EXPECT_NE(names([](SolveConfig& c) { c.rtk.stochastic.cn0_tolerance_db = -1.0; }).find("rtk.cn0_tolerance_db"),
+            std::string::npos);
+  EXPECT_NE(names([](SolveConfig& c) { c.rtk.stochastic.cn0_template.quantile = 1.0; }).find("rtk.cn0_quantile"),
+            std::string::npos);
+  EXPECT_NE(names([](SolveConfig& c) { c.rtk.stochastic.cn0_template.rolloff_db = std::nan(""); }).find("rtk.cn0_rolloff_db"),
+            std::string::npos);
+  SolveConfig fine;
+  fine.validate();
 }
 
 TEST(Presets, EachPresetAppliesAndUnknownIsRefused) {
