@@ -93,18 +93,20 @@ void GnssWindow::reset() {
   ambs_.clear();
 }
 
+std::vector<std::vector<double*>> GnssWindow::variableGroups() const {
+  std::vector<std::vector<double*>> groups;
+  for (const auto& e : epochs_) {
+    groups.push_back({e->p, e->v, e->d});
+    if (e->inertial) groups.back().insert(groups.back().end(), {e->q, e->b});
+  }
+  groups.emplace_back();
+  for (const auto& [k, a] : ambs_) groups.back().push_back(a->value);
+  return groups;
+}
+
 std::vector<double*> GnssWindow::variableBlocks() const {
   std::vector<double*> b;
-  for (const auto& e : epochs_) {
-    b.push_back(e->p);
-    b.push_back(e->v);
-    b.push_back(e->d);
-    if (e->inertial) {
-      b.push_back(e->q);
-      b.push_back(e->b);
-    }
-  }
-  for (const auto& [k, a] : ambs_) b.push_back(a->value);
+  for (const auto& g : variableGroups()) b.insert(b.end(), g.begin(), g.end());
   return b;
 }
 

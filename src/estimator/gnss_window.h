@@ -76,6 +76,8 @@ class GnssWindow {
   /// All variable parameter blocks in a fixed order: states oldest first (p, v, d[, q, b]), then
   /// ambiguities. Sizes in the information matrix are tangent sizes (q: 3).
   std::vector<double*> variableBlocks() const;
+  /// The same blocks grouped: one group per epoch state, oldest first, then one of all ambiguities.
+  std::vector<std::vector<double*>> variableGroups() const;
 
  private:
   int max_epochs_;

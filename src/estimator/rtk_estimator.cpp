@@ -124,7 +124,7 @@ double RtkEstimator::solve(int max_iterations) {
   if (opt_.solver != "ceres") {
     DenseSolverOptions o;
     o.max_iterations = max_iterations;
-    const DenseSolverSummary sum = dense_.solve(window_.problem(), window_.variableBlocks(), o);
+    const DenseSolverSummary sum = dense_.solve(window_.problem(), window_.variableGroups(), o);
     information_fresh_ = true;
     return sum.final_cost;
   }

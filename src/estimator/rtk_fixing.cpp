@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include <Eigen/Cholesky>
 
@@ -170,8 +171,14 @@ void RtkEstimator::resolve(RtkEpochResult& out, const std::vector<PhaseGroupRef>
   const Eigen::MatrixXd& H = information_fresh_ ? dense_.information() : H_own;
   const int n = layout.tangentSize();
   auto offset = [&layout](const double* b) { return layout.find(b)->offset; };
-  Eigen::LDLT<Eigen::MatrixXd> ldlt(H);
-  if (ldlt.info() != Eigen::Success) return;
+  // Sigma E = H^-1 E by the block Cholesky of the solver's layout (one dense block otherwise);
+  // an H that is not positive definite (a direction without information) goes to the pivoted LDLT.
+  BlockCholesky chol;
+  std::optional<Eigen::LDLT<Eigen::MatrixXd>> ldlt;
+  if (!chol.compute(H, information_fresh_ ? dense_.groupStarts() : std::vector<int>{0})) {
+    ldlt.emplace(H);
+    if (ldlt->info() != Eigen::Success) return;
+  }
   EpochState& s = *window_.latest();
   const int ip = offset(s.p);
 
@@ -189,7 +196,7 @@ void RtkEstimator::resolve(RtkEpochResult& out, const std::vector<PhaseGroupRef>
     E(dds[static_cast<std::size_t>(j)].i, 3 + j) = 1.0;
     E(dds[static_cast<std::size_t>(j)].ref, 3 + j) = -1.0;
   }
-  const Eigen::MatrixXd C = E.transpose() * ldlt.solve(E);  // covariance of [p, a]
+  const Eigen::MatrixXd C = E.transpose() * (ldlt ? Eigen::MatrixXd(ldlt->solve(E)) : chol.solve(E));  // covariance of [p, a]
   Eigen::VectorXd a(m);
   for (int j = 0; j < m; ++j) {
     const Dd& d = dds[static_cast<std::size_t>(j)];

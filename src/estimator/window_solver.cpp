@@ -39,16 +39,21 @@ void restore(const BlockLayout& layout, const std::vector<double>& x) {
 
 }  // namespace
 
-DenseSolverSummary DenseWindowSolver::solve(ceres::Problem& problem, const std::vector<double*>& order,
+DenseSolverSummary DenseWindowSolver::solve(ceres::Problem& problem, const std::vector<std::vector<double*>>& groups,
                                             const DenseSolverOptions& opt) {
   DenseSolverSummary sum;
   layout_ = BlockLayout();
-  for (double* p : order)
-    if (!problem.IsParameterBlockConstant(p)) layout_.add(problem, p);
+  starts_.clear();
+  auto addGroup = [&](const std::vector<double*>& blocks) {
+    const int at = layout_.tangentSize();
+    for (double* p : blocks)
+      if (!problem.IsParameterBlockConstant(p)) layout_.add(problem, p);
+    if (layout_.tangentSize() > at) starts_.push_back(at);
+  };
+  for (const auto& g : groups) addGroup(g);
   std::vector<double*> all;
   problem.GetParameterBlocks(&all);
-  for (double* p : all)
-    if (!problem.IsParameterBlockConstant(p)) layout_.add(problem, p);
+  addGroup(all);
   std::vector<ceres::ResidualBlockId> residuals;
   problem.GetResidualBlocks(&residuals);
   const int n = layout_.tangentSize();
@@ -65,17 +70,15 @@ DenseSolverSummary DenseWindowSolver::solve(ceres::Problem& problem, const std::
   double lambda = opt.initial_lambda;
   std::vector<double> x_saved, scratch;
   Eigen::MatrixXd A;
-  Eigen::LLT<Eigen::MatrixXd> llt;
+  BlockCholesky llt;
   Eigen::LDLT<Eigen::MatrixXd> ldlt;
   for (int it = 0; it < opt.max_iterations; ++it) {
     A = H_;
     A.diagonal() += lambda * H_.diagonal().cwiseMax(1e-6).cwiseMin(1e32);
-    // Blocked Cholesky (GEMM inside) is several times faster than Eigen's unblocked LDLT at a
-    // few hundred unknowns; the damped matrix is positive definite unless a direction carries no
-    // information at all, and then the pivoted LDLT takes over.
+    // The damped matrix is positive definite unless a direction carries no information at all,
+    // and then the pivoted (dense, unblocked, several times slower) LDLT takes over.
     Eigen::VectorXd dx;
-    llt.compute(A);
-    if (llt.info() == Eigen::Success) {
+    if (llt.compute(A, starts_)) {
       dx = -llt.solve(g_);
     } else {
       ldlt.compute(A);

@@ -5,11 +5,14 @@
 // DD phase factors couple every ambiguity with every other, so its normal matrix is dense. Ceres'
 // sparse normal Cholesky rebuilds the symbolic structure of J^T J on every Solve and factors a
 // dense matrix coefficient by coefficient; on the Septentrio set that is 80 % of its 5 ms per
-// solve. Here each iteration is one dense linearization (estimator/linearization.h) and one dense
+// solve. Here each iteration is one dense linearization (estimator/linearization.h) and one
 // Cholesky factorization of the damped system
 //     (H + lambda D) dx = -g,   D = diag(H) clamped to [1e-6, 1e32] (as Ceres' LM),
 // followed by x <- x [+] dx on each block's manifold; a step that does not lower the cost is
-// undone and lambda grows tenfold, an accepted one shrinks it. It stops when the relative cost
+// undone and lambda grows tenfold, an accepted one shrinks it. The factorization works on the
+// groups of blocks the caller names (one per window state, one for the ambiguities) as supernodes
+// and skips the blocks that are zero (estimator/block_cholesky.h): the states only touch their
+// neighbours, so that is several times faster than a dense Cholesky at ten states. It stops when the relative cost
 // decrease falls below function_tolerance or |dx| below parameter_tolerance (|x| + tolerance).
 // The factors, losses and manifolds are the problem's own, so `rtk.solver=ceres` runs the same
 // window through ceres::Solve for comparison (tests/estimator/test_window_solver.cpp).
@@ -21,6 +24,7 @@
 #include <Eigen/Core>
 #include <ceres/ceres.h>
 
+#include "estimator/block_cholesky.h"
 #include "estimator/linearization.h"
 
 namespace canyon::estimator {
@@ -41,16 +45,22 @@ struct DenseSolverSummary {
 
 class DenseWindowSolver {
  public:
-  /// Solves for every non-constant parameter block of `problem`; `order` lists blocks to place
-  /// first in the layout (e.g. the window's states and ambiguities), the rest follow.
-  DenseSolverSummary solve(ceres::Problem& problem, const std::vector<double*>& order, const DenseSolverOptions& opt);
+  /// Solves for every non-constant parameter block of `problem`. `groups` lists blocks to place
+  /// first in the layout, group after group (e.g. one per window state, then the ambiguities);
+  /// each group is one supernode of the factorization, and the blocks in no group follow as one
+  /// more. The order and the grouping change the speed, not the solution.
+  DenseSolverSummary solve(ceres::Problem& problem, const std::vector<std::vector<double*>>& groups,
+                           const DenseSolverOptions& opt);
 
   /// H = J^T J at the last linearization of the last solve, in the layout's tangent coordinates.
   const Eigen::MatrixXd& information() const { return H_; }
   const BlockLayout& layout() const { return layout_; }
+  /// Offsets of the groups (supernodes) in the layout, for BlockCholesky.
+  const std::vector<int>& groupStarts() const { return starts_; }
 
  private:
   BlockLayout layout_;
+  std::vector<int> starts_;
   Eigen::MatrixXd H_;
   Eigen::VectorXd g_;
 };

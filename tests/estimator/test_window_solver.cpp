@@ -100,7 +100,7 @@ TEST(DenseWindowSolver, ReachesCeresMinimumWithManifoldAndLoss) {
   o.max_iterations = 100;
   o.function_tolerance = 1e-14;
   o.parameter_tolerance = 1e-14;
-  const DenseSolverSummary sum = DenseWindowSolver().solve(pb, {b.x, b.q}, o);
+  const DenseSolverSummary sum = DenseWindowSolver().solve(pb, {{b.x}, {b.q}}, o);
   EXPECT_TRUE(sum.converged);
   EXPECT_LT(sum.final_cost, sum.initial_cost);
   EXPECT_NEAR(sum.final_cost, ceres_cost, 1e-9 * std::max(1.0, ceres_cost));
@@ -118,7 +118,7 @@ TEST(DenseWindowSolver, KeepsTheInformationMatrixOfTheSolution) {
   DenseWindowSolver solver;
   DenseSolverOptions o;
   o.max_iterations = 100;
-  solver.solve(p, {s.x, s.q}, o);
+  solver.solve(p, {{s.x, s.q}}, o);
   const Eigen::MatrixXd H = informationMatrix(p, {s.x, s.q});
   ASSERT_EQ(solver.information().rows(), 6);
   EXPECT_LT((solver.information() - H).norm(), 1e-6 * H.norm());
