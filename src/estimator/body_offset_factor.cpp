@@ -33,17 +33,24 @@ Eigen::Vector3d BodyOffsetFactor::offsetPoint(const double* x, const double* q) 
 }
 
 bool BodyOffsetFactor::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  // Scratch that keeps its capacity across calls: the window evaluates a few hundred of these
+  // factors per linearization, and three heap allocations each showed in the profile. One per
+  // thread, and never re-entered (the inner factor is a plain GNSS factor).
+  thread_local std::vector<const double*> in_params;
+  thread_local std::vector<double*> in_jac;
+  thread_local std::vector<double> jy;
   const std::size_t n_inner = inner_->parameter_block_sizes().size();
   const Eigen::Vector3d y = offsetPoint(parameters[0], parameters[1]);
-  std::vector<const double*> in_params(n_inner);
+  in_params.resize(n_inner);
   in_params[0] = y.data();
   for (std::size_t i = 1; i < n_inner; ++i) in_params[i] = parameters[i + 1];
   const int nr = num_residuals();
   if (!jacobians) return inner_->Evaluate(in_params.data(), residuals, nullptr);
 
-  RowMat J_y(nr, 3);
-  std::vector<double*> in_jac(n_inner, nullptr);
-  in_jac[0] = (jacobians[0] || jacobians[1]) ? J_y.data() : nullptr;
+  jy.resize(static_cast<std::size_t>(nr) * 3);
+  Eigen::Map<RowMat> J_y(jy.data(), nr, 3);
+  in_jac.assign(n_inner, nullptr);
+  in_jac[0] = (jacobians[0] || jacobians[1]) ? jy.data() : nullptr;
   for (std::size_t i = 1; i < n_inner; ++i) in_jac[i] = jacobians[i + 1];
   if (!inner_->Evaluate(in_params.data(), residuals, in_jac.data())) return false;
   if (jacobians[0]) Eigen::Map<RowMat>(jacobians[0], nr, 3) = J_y;

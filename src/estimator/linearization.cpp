@@ -62,15 +62,19 @@ double accumulate(const ceres::Problem& problem, const std::vector<ceres::Residu
                   const BlockLayout& layout, Eigen::MatrixXd& H, Eigen::VectorXd& g) {
   // Scratch reused across residual blocks: no allocation once it has grown to the largest block.
   std::vector<double*> params;
-  std::vector<double> r, ambient, tangent, plus;
+  std::vector<double> r, ambient, tangent, plus, gram;
   std::vector<double*> jac_ptrs;
+  struct Column {   // a parameter block of the residual that is in the layout
+    std::size_t i;  // its index among the residual's parameter blocks
+    const BlockLayout::Block* b;
+  };
+  std::vector<Column> cols;
   struct Run {
     int offset;  // in the layout
     int col;     // in the residual's tangent Jacobian
     int size;
   };
   std::vector<Run> runs;
-  Eigen::MatrixXd G;
   Eigen::VectorXd gt;
   double cost = 0.0;
   for (auto rid : residual_blocks) {
@@ -92,43 +96,58 @@ double accumulate(const ceres::Problem& problem, const std::vector<ceres::Residu
     cost += 0.5 * robust(problem.GetLossFunctionForResidualBlock(rid), res.squaredNorm(), &w);
     const double sw = std::sqrt(w);
 
-    // The tangent-space Jacobian of the blocks in the layout, [J_a J_b ...] scaled by sqrt(w),
-    // as one dense nr x T matrix; consecutive blocks that are also consecutive in the layout form
-    // one run, so that the products below go to H in a few large pieces.
+    // The tangent-space Jacobian of the blocks in the layout, scaled by sqrt(w), as one dense
+    // nr x T matrix whose columns are in layout order. Blocks that are neighbours in the layout
+    // (p, v, d, q, b of one state) then form one run, so that the products below go to H in a few
+    // large pieces rather than many 3 x 3 ones.
+    cols.clear();
+    for (std::size_t i = 0; i < np; ++i)
+      if (const BlockLayout::Block* b = layout.find(params[i])) cols.push_back({i, b});
+    if (cols.empty()) continue;
+    std::sort(cols.begin(), cols.end(), [](const Column& a, const Column& c) { return a.b->offset < c.b->offset; });
     runs.clear();
     int T = 0;
-    for (std::size_t i = 0; i < np; ++i)
-      if (const BlockLayout::Block* b = layout.find(params[i])) {
-        if (!runs.empty() && runs.back().offset + runs.back().size == b->offset && runs.back().col + runs.back().size == T)
-          runs.back().size += b->tangent;
-        else
-          runs.push_back({b->offset, T, b->tangent});
-        T += b->tangent;
-      }
-    if (T == 0) continue;
+    for (const Column& c : cols) {
+      if (!runs.empty() && runs.back().offset + runs.back().size == c.b->offset)
+        runs.back().size += c.b->tangent;
+      else
+        runs.push_back({c.b->offset, T, c.b->tangent});
+      T += c.b->tangent;
+    }
     tangent.resize(static_cast<std::size_t>(nr * T));
     RowMap Jt(tangent.data(), nr, T);
-    for (std::size_t i = 0, col = 0; i < np; ++i) {
-      const BlockLayout::Block* b = layout.find(params[i]);
-      if (!b) continue;
-      RowMap Ja(jac_ptrs[i], nr, b->ambient);
+    int col = 0;
+    for (const Column& c : cols) {
+      const BlockLayout::Block* b = c.b;
+      RowMap Ja(jac_ptrs[c.i], nr, b->ambient);
       if (b->manifold) {
         plus.resize(static_cast<std::size_t>(b->ambient * b->tangent));
-        b->manifold->PlusJacobian(params[i], plus.data());
-        Jt.middleCols(static_cast<Eigen::Index>(col), b->tangent).noalias() = sw * (Ja * RowMap(plus.data(), b->ambient, b->tangent));
+        b->manifold->PlusJacobian(params[c.i], plus.data());
+        Jt.middleCols(col, b->tangent).noalias() = sw * (Ja * RowMap(plus.data(), b->ambient, b->tangent));
       } else {
-        Jt.middleCols(static_cast<Eigen::Index>(col), b->tangent) = sw * Ja;
+        Jt.middleCols(col, b->tangent) = sw * Ja;
       }
-      col += static_cast<std::size_t>(b->tangent);
+      col += b->tangent;
     }
-    G.resize(T, T);
-    G.noalias() = Jt.transpose() * Jt;
+    gram.resize(static_cast<std::size_t>(T * T));
+    Eigen::Map<Eigen::MatrixXd> G(gram.data(), T, T);
+    // A residual of a few rows (a Doppler, a random walk) is an outer product: no GEMM packing.
+    if (nr <= 4)
+      G.noalias() = Jt.transpose().lazyProduct(Jt);
+    else
+      G.noalias() = Jt.transpose() * Jt;
     gt.noalias() = sw * (Jt.transpose() * res);
-    for (const Run& a : runs) {
-      g.segment(a.offset, a.size) += gt.segment(a.col, a.size);
-      for (const Run& c : runs) H.block(a.offset, c.offset, a.size, c.size) += G.block(a.col, c.col, a.size, c.size);
+    // Lower triangle only (runs are in layout order); the upper one is copied once at the end.
+    for (std::size_t a = 0; a < runs.size(); ++a) {
+      const Run& ra = runs[a];
+      g.segment(ra.offset, ra.size) += gt.segment(ra.col, ra.size);
+      for (std::size_t c = 0; c <= a; ++c) {
+        const Run& rc = runs[c];
+        H.block(ra.offset, rc.offset, ra.size, rc.size) += G.block(ra.col, rc.col, ra.size, rc.size);
+      }
     }
   }
+  H.triangularView<Eigen::StrictlyUpper>() = H.transpose();
   return cost;
 }
 

@@ -44,7 +44,8 @@ std::vector<ceres::ResidualBlockId> residualBlocksTouching(const ceres::Problem&
                                                            const std::vector<double*>& blocks);
 
 /// Adds the residual blocks' H and g (sized to the layout) and returns their cost. A residual block
-/// whose evaluation fails is skipped.
+/// whose evaluation fails is skipped. H must be symmetric on entry: the sums go to its lower
+/// triangle, which is then copied to the upper one.
 double accumulate(const ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& residual_blocks,
                   const BlockLayout& layout, Eigen::MatrixXd& H, Eigen::VectorXd& g);
 
