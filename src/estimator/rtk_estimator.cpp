@@ -120,10 +120,11 @@ void RtkEstimator::updateArcs(const gnss::SdEpoch& sd, double dt) {
   }
 }
 
-double RtkEstimator::solve(int max_iterations) {
+double RtkEstimator::solve(int max_iterations, bool reuse_linearization) {
   if (opt_.solver != "ceres") {
     DenseSolverOptions o;
     o.max_iterations = max_iterations;
+    o.reuse_linearization = reuse_linearization;
     const DenseSolverSummary sum = dense_.solve(window_.problem(), window_.variableGroups(), o);
     information_fresh_ = true;
     return sum.final_cost;
@@ -298,23 +299,29 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
     const auto gi = static_cast<std::size_t>(wg), si = static_cast<std::size_t>(wi);
     if (wphase) {
       auto& pg = phase_groups[gi];
-      window_.problem().RemoveResidualBlock(pg.id);
+      dense_.removeResidualBlock(window_.problem(), pg.id);
       ++arcs_[{pg.sigs[si]->sat, pg.sigs[si]->band}].arc;  // a phase outlier is treated as a slip
       pg.sigs.erase(pg.sigs.begin() + wi);
       pg.sigma_m.erase(pg.sigma_m.begin() + wi);
       pg.keys.erase(pg.keys.begin() + wi);
       pg.ambs.erase(pg.ambs.begin() + wi);
       pg.factor = nullptr;
-      if (pg.sigs.size() >= 2) addPhase(pg);
+      if (pg.sigs.size() >= 2) {
+        addPhase(pg);
+        dense_.addedResidualBlock(window_.problem(), pg.id);
+      }
     } else {
       auto& cg = code_groups[gi];
-      window_.problem().RemoveResidualBlock(cg.id);
+      dense_.removeResidualBlock(window_.problem(), cg.id);
       cg.sigs.erase(cg.sigs.begin() + wi);
       cg.sigma_m.erase(cg.sigma_m.begin() + wi);
       cg.factor = nullptr;
-      if (cg.sigs.size() >= 2) addCode(cg);
+      if (cg.sigs.size() >= 2) {
+        addCode(cg);
+        dense_.addedResidualBlock(window_.problem(), cg.id);
+      }
     }
-    solve(5);
+    solve(5, /*reuse_linearization=*/true);
   }
 
   bool any_phase = false;

@@ -120,7 +120,8 @@ class RtkEstimator {
     bool have = false;
   };
   void updateArcs(const gnss::SdEpoch& sd, double dt);
-  double solve(int max_iterations);
+  /// Solves the window; reuse_linearization: only the outlier rounds changed it since the last solve.
+  double solve(int max_iterations, bool reuse_linearization = false);
   void addDoppler(const gnss::SdEpoch& sd, EpochState& s);
   void resolve(RtkEpochResult& out, const std::vector<PhaseGroupRef>& groups);
   void resetWindow();

@@ -42,6 +42,7 @@ void restore(const BlockLayout& layout, const std::vector<double>& x) {
 DenseSolverSummary DenseWindowSolver::solve(ceres::Problem& problem, const std::vector<std::vector<double*>>& groups,
                                             const DenseSolverOptions& opt) {
   DenseSolverSummary sum;
+  const std::vector<double*> previous_blocks = layout_.blocks();
   layout_ = BlockLayout();
   starts_.clear();
   auto addGroup = [&](const std::vector<double*>& blocks) {
@@ -59,13 +60,18 @@ DenseSolverSummary DenseWindowSolver::solve(ceres::Problem& problem, const std::
   const int n = layout_.tangentSize();
 
   auto linearize = [&] {
+    ++sum.linearizations;
     H_.setZero(n, n);
     g_.setZero(n);
     return accumulate(problem, residuals, layout_, H_, g_);
   };
-  double cost = linearize();
+  const bool warm = opt.reuse_linearization && kept_ && layout_.blocks() == previous_blocks;
+  double cost = warm ? evaluateCost(problem, residuals) : linearize();
   sum.initial_cost = sum.final_cost = cost;
-  if (n == 0 || !std::isfinite(cost)) return sum;
+  // From here on H_ and g_ are the linearization at the current parameter values: a rejected
+  // step is undone, an accepted one is followed by a new linearization or ends the solve.
+  kept_ = n > 0 && std::isfinite(cost);
+  if (!kept_) return sum;
 
   double lambda = opt.initial_lambda;
   std::vector<double> x_saved, scratch;
@@ -106,15 +112,33 @@ DenseSolverSummary DenseWindowSolver::solve(ceres::Problem& problem, const std::
     const double decrease = (cost - new_cost) / std::max(cost, 1e-300);
     cost = new_cost;
     lambda = std::max(lambda / 10.0, 1e-12);
-    // A converged step is tiny: the linearization before it stands for the solution.
+    // A converged step is tiny: the linearization before it stands for the solution, with its
+    // gradient moved to the new point to first order, g <- g + H dx.
     if (decrease < opt.function_tolerance || small_step) {
       sum.converged = true;
+      g_.noalias() += H_ * dx;
       break;
     }
     cost = linearize();
   }
   sum.final_cost = cost;
   return sum;
+}
+
+void DenseWindowSolver::removeResidualBlock(ceres::Problem& problem, ceres::ResidualBlockId id) {
+  if (kept_) {
+    const int n = layout_.tangentSize();
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
+    accumulate(problem, {id}, layout_, H, g);
+    H_ -= H;
+    g_ -= g;
+  }
+  problem.RemoveResidualBlock(id);
+}
+
+void DenseWindowSolver::addedResidualBlock(const ceres::Problem& problem, ceres::ResidualBlockId id) {
+  if (kept_) accumulate(problem, {id}, layout_, H_, g_);
 }
 
 }  // namespace canyon::estimator

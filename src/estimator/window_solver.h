@@ -18,7 +18,9 @@
 // window through ceres::Solve for comparison (tests/estimator/test_window_solver.cpp).
 //
 // The normal matrix of the final linearization is kept: it is the information matrix that
-// ambiguity resolution needs, so the window is not linearized a second time for it.
+// ambiguity resolution needs, so the window is not linearized a second time for it. It also lets
+// the outlier rounds re-solve without a new linearization: taking one residual block out of a
+// solved window subtracts its share from H and g (reuse_linearization).
 #include <vector>
 
 #include <Eigen/Core>
@@ -34,12 +36,17 @@ struct DenseSolverOptions {
   double initial_lambda = 1e-8;  ///< Ceres' initial trust region radius 1e8, inverted
   double function_tolerance = 1e-8;
   double parameter_tolerance = 1e-8;
+  /// Start from the linearization kept by the last solve, updated by removeResidualBlock() and
+  /// addedResidualBlock(), instead of linearizing again. Only for a problem that changed in no
+  /// other way since (an outlier taken out of a solved window); ignored if the blocks differ.
+  bool reuse_linearization = false;
 };
 
 struct DenseSolverSummary {
   double initial_cost = 0.0;
   double final_cost = 0.0;
   int iterations = 0;       ///< linear solves
+  int linearizations = 0;   ///< of the whole window (none at the start of a reused one)
   bool converged = false;   ///< stopped by a tolerance, not by max_iterations or a failure
 };
 
@@ -52,6 +59,11 @@ class DenseWindowSolver {
   DenseSolverSummary solve(ceres::Problem& problem, const std::vector<std::vector<double*>>& groups,
                            const DenseSolverOptions& opt);
 
+  /// Removes a residual block from the problem and its share from the kept linearization.
+  void removeResidualBlock(ceres::Problem& problem, ceres::ResidualBlockId id);
+  /// Adds the share of a residual block just added to the problem to the kept linearization.
+  void addedResidualBlock(const ceres::Problem& problem, ceres::ResidualBlockId id);
+
   /// H = J^T J at the last linearization of the last solve, in the layout's tangent coordinates.
   const Eigen::MatrixXd& information() const { return H_; }
   const BlockLayout& layout() const { return layout_; }
@@ -63,6 +75,7 @@ class DenseWindowSolver {
   std::vector<int> starts_;
   Eigen::MatrixXd H_;
   Eigen::VectorXd g_;
+  bool kept_ = false;  ///< H_ and g_ are the linearization at the parameters' current values
 };
 
 }  // namespace canyon::estimator

@@ -124,6 +124,45 @@ TEST(DenseWindowSolver, KeepsTheInformationMatrixOfTheSolution) {
   EXPECT_LT((solver.information() - H).norm(), 1e-6 * H.norm());
 }
 
+// Taking an outlier out of a solved problem and adding a new block, then re-solving from the kept
+// linearization, reaches the same minimum as a solve from scratch, with one linearization fewer.
+TEST(DenseWindowSolver, ReusedLinearizationAfterRemovingAnOutlierReachesTheSameMinimum) {
+  auto outlier = [](Scene& s) {
+    return new ceres::AutoDiffCostFunction<RangeFactor, 1, 3>(new RangeFactor{Eigen::Vector3d(5, 5, 5), (Eigen::Vector3d(5, 5, 5) - s.x_true).norm() + 3.0});
+  };
+  auto extra = [](Scene& s) {
+    return new ceres::AutoDiffCostFunction<RangeFactor, 1, 3>(new RangeFactor{Eigen::Vector3d(-8, 2, 4), (Eigen::Vector3d(-8, 2, 4) - s.x_true).norm()});
+  };
+  DenseSolverOptions o;
+  o.max_iterations = 100;
+  o.function_tolerance = 1e-12;
+  Scene a, b;
+  ceres::Problem pa(problemOptions()), pb(problemOptions());
+  a.build(pa, false);
+  b.build(pb, false);
+  const auto ida = pa.AddResidualBlock(outlier(a), nullptr, a.x);
+  const auto idb = pb.AddResidualBlock(outlier(b), nullptr, b.x);
+  DenseWindowSolver warm, cold;
+  warm.solve(pa, {{a.x, a.q}}, o);
+  cold.solve(pb, {{b.x, b.q}}, o);
+
+  warm.removeResidualBlock(pa, ida);
+  warm.addedResidualBlock(pa, pa.AddResidualBlock(extra(a), nullptr, a.x));
+  pb.RemoveResidualBlock(idb);
+  pb.AddResidualBlock(extra(b), nullptr, b.x);
+  o.reuse_linearization = true;
+  const DenseSolverSummary sw = warm.solve(pa, {{a.x, a.q}}, o);
+  o.reuse_linearization = false;
+  const DenseSolverSummary sc = cold.solve(pb, {{b.x, b.q}}, o);
+  EXPECT_TRUE(sw.converged);
+  EXPECT_EQ(sw.linearizations, sc.linearizations - 1);
+  EXPECT_NEAR(sw.final_cost, sc.final_cost, 1e-9 * std::max(1.0, sc.final_cost));
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(a.x[i], b.x[i], 1e-6);
+  EXPECT_LT((Eigen::Map<const Eigen::Vector3d>(a.x) - a.x_true).norm(), 0.02);
+  const Eigen::MatrixXd H = informationMatrix(pa, {a.x, a.q});
+  EXPECT_LT((warm.information() - H).norm(), 1e-3 * H.norm());
+}
+
 // accumulate() against Ceres' own evaluation: without a loss, H = J^T J and g = J^T r with J the
 // tangent-space Jacobian that Problem::Evaluate returns; the cost is Ceres' cost.
 TEST(Linearization, MatchesCeresJacobianInTangentSpace) {
