@@ -6,9 +6,10 @@
 
 namespace canyon::estimator {
 
-bool BlockCholesky::compute(const Eigen::MatrixXd& A, const std::vector<int>& starts) {
+bool BlockCholesky::compute(const Eigen::MatrixXd& A, const std::vector<int>& starts, const Eigen::VectorXd& shift) {
   const int n = static_cast<int>(A.rows());
   if (A.cols() != n) throw std::invalid_argument("BlockCholesky: matrix is not square");
+  if (shift.size() != 0 && shift.size() != n) throw std::invalid_argument("BlockCholesky: shift has the wrong size");
   starts_ = starts;
   if (starts_.empty() || starts_.back() != n) starts_.push_back(n);
   if (starts_.front() != 0) throw std::invalid_argument("BlockCholesky: the first supernode must start at 0");
@@ -16,6 +17,7 @@ bool BlockCholesky::compute(const Eigen::MatrixXd& A, const std::vector<int>& st
     if (starts_[i] <= starts_[i - 1]) throw std::invalid_argument("BlockCholesky: supernode starts must ascend");
   k_ = static_cast<int>(starts_.size()) - 1;
   L_ = A;
+  if (shift.size() != 0) L_.diagonal() += shift;
 
   // Pattern of A's lower triangle, then the fill-in of the elimination: block column k makes
   // (i, j) non-zero wherever (i, k) and (j, k) are.

@@ -26,10 +26,11 @@ namespace canyon::estimator {
 
 class BlockCholesky {
  public:
-  /// Factorizes A, whose supernodes start at `starts` (ascending, starts[0] == 0; the last one ends
-  /// at A.rows()). Only the lower triangle of A is read. Returns false if A is not positive
-  /// definite (a diagonal block fails to factor); the factor is then unusable.
-  bool compute(const Eigen::MatrixXd& A, const std::vector<int>& starts);
+  /// Factorizes A + diag(shift) (no shift if empty), whose supernodes start at `starts`
+  /// (ascending, starts[0] == 0; the last one ends at A.rows()). Only the lower triangle of A is
+  /// read. Returns false if the matrix is not positive definite (a diagonal block fails to
+  /// factor); the factor is then unusable.
+  bool compute(const Eigen::MatrixXd& A, const std::vector<int>& starts, const Eigen::VectorXd& shift = {});
 
   /// X = A^-1 B, after a successful compute().
   Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;

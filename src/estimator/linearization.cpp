@@ -58,10 +58,30 @@ std::vector<ceres::ResidualBlockId> residualBlocksTouching(const ceres::Problem&
   return out;
 }
 
+std::vector<ResidualTerm> residualTerms(const ceres::Problem& problem,
+                                        const std::vector<ceres::ResidualBlockId>& residual_blocks) {
+  std::vector<ResidualTerm> terms(residual_blocks.size());
+  for (std::size_t k = 0; k < residual_blocks.size(); ++k) {
+    const ceres::ResidualBlockId rid = residual_blocks[k];
+    terms[k].cost = problem.GetCostFunctionForResidualBlock(rid);
+    terms[k].loss = problem.GetLossFunctionForResidualBlock(rid);
+    problem.GetParameterBlocksForResidualBlock(rid, &terms[k].params);
+  }
+  return terms;
+}
+
 double accumulate(const ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& residual_blocks,
                   const BlockLayout& layout, Eigen::MatrixXd& H, Eigen::VectorXd& g) {
+  return accumulate(residualTerms(problem, residual_blocks), layout, H, g);
+}
+
+double evaluateCost(const ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& residual_blocks) {
+  return evaluateCost(residualTerms(problem, residual_blocks));
+}
+
+double accumulate(const std::vector<ResidualTerm>& terms, const BlockLayout& layout, Eigen::MatrixXd& H,
+                  Eigen::VectorXd& g) {
   // Scratch reused across residual blocks: no allocation once it has grown to the largest block.
-  std::vector<double*> params;
   std::vector<double> r, ambient, tangent, plus, gram;
   std::vector<double*> jac_ptrs;
   struct Column {   // a parameter block of the residual that is in the layout
@@ -77,9 +97,9 @@ double accumulate(const ceres::Problem& problem, const std::vector<ceres::Residu
   std::vector<Run> runs;
   Eigen::VectorXd gt;
   double cost = 0.0;
-  for (auto rid : residual_blocks) {
-    problem.GetParameterBlocksForResidualBlock(rid, &params);
-    const ceres::CostFunction* f = problem.GetCostFunctionForResidualBlock(rid);
+  for (const ResidualTerm& term : terms) {
+    const std::vector<double*>& params = term.params;
+    const ceres::CostFunction* f = term.cost;
     const int nr = f->num_residuals();
     const std::size_t np = params.size();
     const std::vector<int32_t>& sizes = f->parameter_block_sizes();
@@ -93,7 +113,7 @@ double accumulate(const ceres::Problem& problem, const std::vector<ceres::Residu
     if (!f->Evaluate(params.data(), r.data(), jac_ptrs.data())) continue;  // skip a failed linearization
     Eigen::Map<Eigen::VectorXd> res(r.data(), nr);
     double w = 1.0;
-    cost += 0.5 * robust(problem.GetLossFunctionForResidualBlock(rid), res.squaredNorm(), &w);
+    cost += 0.5 * robust(term.loss, res.squaredNorm(), &w);
     const double sw = std::sqrt(w);
 
     // The tangent-space Jacobian of the blocks in the layout, scaled by sqrt(w), as one dense
@@ -151,18 +171,15 @@ double accumulate(const ceres::Problem& problem, const std::vector<ceres::Residu
   return cost;
 }
 
-double evaluateCost(const ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& residual_blocks) {
-  std::vector<double*> params;
+double evaluateCost(const std::vector<ResidualTerm>& terms) {
   std::vector<double> r;
   double cost = 0.0;
-  for (auto rid : residual_blocks) {
-    problem.GetParameterBlocksForResidualBlock(rid, &params);
-    const ceres::CostFunction* f = problem.GetCostFunctionForResidualBlock(rid);
-    r.resize(static_cast<std::size_t>(f->num_residuals()));
-    if (!f->Evaluate(params.data(), r.data(), nullptr)) return std::numeric_limits<double>::infinity();
+  for (const ResidualTerm& term : terms) {
+    const int nr = term.cost->num_residuals();
+    r.resize(static_cast<std::size_t>(nr));
+    if (!term.cost->Evaluate(term.params.data(), r.data(), nullptr)) return std::numeric_limits<double>::infinity();
     double w = 1.0;
-    cost += 0.5 * robust(problem.GetLossFunctionForResidualBlock(rid),
-                         Eigen::Map<Eigen::VectorXd>(r.data(), f->num_residuals()).squaredNorm(), &w);
+    cost += 0.5 * robust(term.loss, Eigen::Map<Eigen::VectorXd>(r.data(), nr).squaredNorm(), &w);
   }
   return cost;
 }

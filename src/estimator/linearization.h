@@ -43,6 +43,17 @@ class BlockLayout {
 std::vector<ceres::ResidualBlockId> residualBlocksTouching(const ceres::Problem& problem,
                                                            const std::vector<double*>& blocks);
 
+/// A residual block with what its evaluation needs, looked up in the problem once: the solver
+/// linearizes the same blocks several times per solve, and Ceres' lookups per block cost 5 % of
+/// an rtk-ins run.
+struct ResidualTerm {
+  const ceres::CostFunction* cost = nullptr;
+  const ceres::LossFunction* loss = nullptr;  ///< nullptr: squared loss
+  std::vector<double*> params;
+};
+std::vector<ResidualTerm> residualTerms(const ceres::Problem& problem,
+                                        const std::vector<ceres::ResidualBlockId>& residual_blocks);
+
 /// Adds the residual blocks' H and g (sized to the layout) and returns their cost. A residual block
 /// whose evaluation fails is skipped. H must be symmetric on entry: the sums go to its lower
 /// triangle, which is then copied to the upper one.
@@ -51,5 +62,10 @@ double accumulate(const ceres::Problem& problem, const std::vector<ceres::Residu
 
 /// Cost 1/2 sum rho(|r|^2) of the residual blocks; +inf if one fails to evaluate.
 double evaluateCost(const ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& residual_blocks);
+
+/// The same for residual terms looked up beforehand (valid while the problem keeps those blocks).
+double accumulate(const std::vector<ResidualTerm>& terms, const BlockLayout& layout, Eigen::MatrixXd& H,
+                  Eigen::VectorXd& g);
+double evaluateCost(const std::vector<ResidualTerm>& terms);
 
 }  // namespace canyon::estimator

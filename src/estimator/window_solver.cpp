@@ -55,18 +55,19 @@ DenseSolverSummary DenseWindowSolver::solve(ceres::Problem& problem, const std::
   std::vector<double*> all;
   problem.GetParameterBlocks(&all);
   addGroup(all);
-  std::vector<ceres::ResidualBlockId> residuals;
-  problem.GetResidualBlocks(&residuals);
+  std::vector<ceres::ResidualBlockId> ids;
+  problem.GetResidualBlocks(&ids);
+  const std::vector<ResidualTerm> residuals = residualTerms(problem, ids);
   const int n = layout_.tangentSize();
 
   auto linearize = [&] {
     ++sum.linearizations;
     H_.setZero(n, n);
     g_.setZero(n);
-    return accumulate(problem, residuals, layout_, H_, g_);
+    return accumulate(residuals, layout_, H_, g_);
   };
   const bool warm = opt.reuse_linearization && kept_ && layout_.blocks() == previous_blocks;
-  double cost = warm ? evaluateCost(problem, residuals) : linearize();
+  double cost = warm ? evaluateCost(residuals) : linearize();
   sum.initial_cost = sum.final_cost = cost;
   // From here on H_ and g_ are the linearization at the current parameter values: a rejected
   // step is undone, an accepted one is followed by a new linearization or ends the solve.
@@ -79,14 +80,15 @@ DenseSolverSummary DenseWindowSolver::solve(ceres::Problem& problem, const std::
   BlockCholesky llt;
   Eigen::LDLT<Eigen::MatrixXd> ldlt;
   for (int it = 0; it < opt.max_iterations; ++it) {
-    A = H_;
-    A.diagonal() += lambda * H_.diagonal().cwiseMax(1e-6).cwiseMin(1e32);
+    const Eigen::VectorXd damping = lambda * H_.diagonal().cwiseMax(1e-6).cwiseMin(1e32);
     // The damped matrix is positive definite unless a direction carries no information at all,
     // and then the pivoted (dense, unblocked, several times slower) LDLT takes over.
     Eigen::VectorXd dx;
-    if (llt.compute(A, starts_)) {
+    if (llt.compute(H_, starts_, damping)) {
       dx = -llt.solve(g_);
     } else {
+      A = H_;
+      A.diagonal() += damping;
       ldlt.compute(A);
       dx = -ldlt.solve(g_);
     }
@@ -98,7 +100,7 @@ DenseSolverSummary DenseWindowSolver::solve(ceres::Problem& problem, const std::
     save(layout_, x_saved);
     const Eigen::Map<const Eigen::VectorXd> x(x_saved.data(), static_cast<Eigen::Index>(x_saved.size()));
     const bool small_step = dx.norm() <= opt.parameter_tolerance * (x.norm() + opt.parameter_tolerance);
-    const double new_cost = applyStep(layout_, dx, scratch) ? evaluateCost(problem, residuals) : HUGE_VAL;
+    const double new_cost = applyStep(layout_, dx, scratch) ? evaluateCost(residuals) : HUGE_VAL;
     if (!(new_cost <= cost)) {  // also NaN
       restore(layout_, x_saved);
       if (small_step) {

@@ -48,6 +48,12 @@ TEST(BlockCholesky, SolvesLikeDenseCholesky) {
   EXPECT_LT((chol.solve(B) - dense.solve(B)).norm(), 1e-9 * dense.solve(B).norm());
   const Eigen::VectorXd b = B.col(0);
   EXPECT_LT((A * chol.solve(b) - b).norm(), 1e-9 * b.norm());
+  // with a diagonal shift (the solver's damping), A itself untouched
+  const Eigen::VectorXd shift = Eigen::VectorXd::LinSpaced(A.rows(), 0.5, 3.0);
+  ASSERT_TRUE(chol.compute(A, starts(10, 16), shift));
+  const Eigen::MatrixXd As = A + Eigen::MatrixXd(shift.asDiagonal());
+  EXPECT_LT((As * chol.solve(b) - b).norm(), 1e-9 * b.norm());
+  EXPECT_THROW(chol.compute(A, starts(10, 16), Eigen::VectorXd::Ones(3)), std::invalid_argument);
 }
 
 // Ordered states first, border last, L has the pattern of A: the tridiagonal, the border row and
