@@ -3,8 +3,10 @@
 # fix rate, wrong-fix rate and 3D RMS of each, scored as `canyon demo` scores them (rtk at the
 # antenna, rtk-ins at the body origin). One seed decides little in a canyon, where every outlier
 # and fix decision amplifies small differences; the mean over seeds is the figure to compare.
+# Twenty by default: a change of rounding alone moves the rtk-ins mean of ten seeds by 1-2 m
+# (docs/rtk_ins.md, "Twenty seeds"). About 10 minutes on the 2-core machine.
 #
-#   bench/urban_modes.sh [BUILD_DIR] [SECONDS] [SEEDS...]   (defaults: build, 120, seeds 1 to 10)
+#   bench/urban_modes.sh [BUILD_DIR] [SECONDS] [SEEDS...]   (defaults: build, 120, seeds 1 to 20)
 #   extra solve settings, for both modes and for rtk-ins only:
 #     BOTH_SET="gnss.stochastic=cmp" RTK_INS_SET="rtk.innovation_gate_sigma=0" bench/urban_modes.sh
 set -euo pipefail
@@ -12,7 +14,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-$here/../build}
 secs=${2:-120}
 shift $(( $# > 2 ? 2 : $# )) || true
-seeds=${*:-1 2 3 4 5 6 7 8 9 10}
+seeds=${*:-$(seq -s ' ' 1 20)}
 canyon=$build/apps/canyon/canyon
 [ -x "$canyon" ] || { echo "build canyon first ($canyon)" >&2; exit 2; }
 out=$(mktemp -d)
