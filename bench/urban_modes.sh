@@ -4,7 +4,7 @@
 # antenna, rtk-ins at the body origin). One seed decides little in a canyon, where every outlier
 # and fix decision amplifies small differences; the mean over seeds is the figure to compare.
 # Twenty by default: a change of rounding alone moves the rtk-ins mean of ten seeds by 1-2 m
-# (docs/rtk_ins.md, "Twenty seeds"). About 10 minutes on the 2-core machine.
+# (docs/rtk_ins.md, "Twenty seeds"). About 5 minutes on the 2-core machine.
 #
 #   bench/urban_modes.sh [BUILD_DIR] [SECONDS] [SEEDS...]   (defaults: build, 120, seeds 1 to 20)
 #   extra solve settings, for both modes and for rtk-ins only:
