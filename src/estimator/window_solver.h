@@ -1,9 +1,10 @@
 #pragma once
 // Levenberg-Marquardt on a ceres::Problem with a dense normal matrix, for the sliding window.
 //
-// The window is small (a few hundred tangent coordinates) but its marginalization prior and its
-// DD phase factors couple every ambiguity with every other, so its normal matrix is dense. Ceres'
-// sparse normal Cholesky rebuilds the symbolic structure of J^T J on every Solve and factors a
+// The window is small (160 tangent coordinates for ten inertial states, plus the ambiguities);
+// its marginalization prior and its DD phase factors couple the ambiguities with each other and
+// with the states, so its normal matrix is kept dense. Ceres' sparse normal Cholesky rebuilds the
+// symbolic structure of J^T J on every Solve and factors a
 // dense matrix coefficient by coefficient; on the Septentrio set that is 80 % of its 5 ms per
 // solve. Here each iteration is one dense linearization (estimator/linearization.h) and one
 // Cholesky factorization of the damped system
