@@ -2,6 +2,11 @@
 
 #include <cmath>
 
+#include <Eigen/Geometry>
+#include <ceres/manifold.h>
+
+#include "imu/so3.h"
+
 namespace canyon::estimator {
 namespace {
 using RowMajor3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
@@ -68,6 +73,34 @@ bool ZeroVelocityFactor::Evaluate(double const* const* x, double* r, double** j)
   if (j && j[0]) {
     Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> J(j[0]);
     J = w_ * Eigen::Matrix3d::Identity();
+  }
+  return true;
+}
+
+NonHolonomicFactor::NonHolonomicFactor(const Eigen::Matrix3d& R_w_e, double sigma_lateral_mps,
+                                       double sigma_vertical_mps)
+    : R_w_e_(R_w_e), w_(1.0 / sigma_lateral_mps, 1.0 / sigma_vertical_mps) {}
+
+bool NonHolonomicFactor::Evaluate(double const* const* x, double* r, double** j) const {
+  const Eigen::Matrix3d R = Eigen::Map<const Eigen::Quaterniond>(x[0]).normalized().toRotationMatrix();
+  const Eigen::Vector3d v_w = R_w_e_ * Eigen::Map<const Eigen::Vector3d>(x[1]);
+  const Eigen::Vector3d v_b = R.transpose() * v_w;
+  r[0] = w_(0) * v_b.y();
+  r[1] = w_(1) * v_b.z();
+  if (!j) return true;
+  // Rows y and z of R^T, weighted.
+  const Eigen::Matrix<double, 2, 3> S = w_.asDiagonal() * R.transpose().bottomRows<2>();
+  if (j[0]) {
+    double plus[12];
+    ceres::EigenQuaternionManifold().PlusJacobian(x[0], plus);
+    const Eigen::Map<const Eigen::Matrix<double, 4, 3, Eigen::RowMajor>> P(plus);
+    const Eigen::Matrix<double, 3, 4> P_pinv = (P.transpose() * P).inverse() * P.transpose();
+    Eigen::Map<Eigen::Matrix<double, 2, 4, Eigen::RowMajor>> J_q(j[0]);
+    J_q = 2.0 * S * imu::skew(v_w) * P_pinv;
+  }
+  if (j[1]) {
+    Eigen::Map<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>> J_v(j[1]);
+    J_v = S * R_w_e_;
   }
   return true;
 }

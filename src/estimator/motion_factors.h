@@ -13,6 +13,16 @@
 // ZeroVelocityFactor — zero-velocity update of a state the IMU and the window's own prediction
 //   both call stationary: r = v / sigma (3), v ECEF. Parameter block: v (3).
 //
+// NonHolonomicFactor — a wheeled vehicle neither slides sideways nor leaves the road surface: the
+//   velocity of the IMU (body origin, assumed on the vehicle's axis of no side slip) has no
+//   component along the body's y (left) and z (up) axes,
+//     r = diag(1/sigma_y, 1/sigma_z) [e_y e_z]^T R_w_b^T R_w_e v_e,
+//   v_e ECEF, R_w_b the attitude (body -> local ENU w of the inertial model, quaternion x y z w on
+//   ceres::EigenQuaternionManifold), R_w_e the fixed rotation ECEF -> w. The manifold step d turns
+//   R_w_b into Exp(2 d) R_w_b, so d v_b / d d = 2 R_w_b^T [v_w]x, returned in the 4 ambient
+//   columns through the pseudo-inverse of the manifold's PlusJacobian (as body_offset_factor.h).
+//   Parameter blocks: q_w_b (4), v_e (3).
+//
 // DopplerFactor — undifferenced Doppler of one satellite at the rover, frames ECEF:
 //   -lambda D = u^T (v_s - v) + d - c ddt_s + e,   u = (s - p) / |s - p|,  e ~ N(0, sigma^2)
 //   Parameter blocks: v (3), d (1). The line of sight u is fixed at construction (from the
@@ -48,6 +58,16 @@ class ZeroVelocityFactor : public ceres::SizedCostFunction<3, 3> {
 
  private:
   double w_;
+};
+
+class NonHolonomicFactor : public ceres::SizedCostFunction<2, 4, 3> {
+ public:
+  NonHolonomicFactor(const Eigen::Matrix3d& R_w_e, double sigma_lateral_mps, double sigma_vertical_mps);
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
+  Eigen::Matrix3d R_w_e_;
+  Eigen::Vector2d w_;
 };
 
 class DopplerFactor : public ceres::SizedCostFunction<1, 3, 1> {

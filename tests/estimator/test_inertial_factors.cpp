@@ -90,6 +90,27 @@ TEST(InertialFactors, LeverArmDdPhaseJacobian) {
   expectJacobiansOk(f, params, 1, 1e-4);  // phase-scaled entries: numeric round-off
 }
 
+TEST(InertialFactors, NonHolonomicZeroAlongTheBodyAxisAndJacobian) {
+  const Eigen::Quaterniond q = someAttitude();
+  const Eigen::Matrix3d R_w_e = kR_e_w.transpose();
+  NonHolonomicFactor f(R_w_e, 0.1, 0.2);
+  // Moving along the body x axis: no residual.
+  Eigen::Vector3d v = kR_e_w * (q * Eigen::Vector3d(7.0, 0.0, 0.0));
+  Eigen::Quaterniond qq = q;
+  double r[2];
+  const double* params[] = {qq.coeffs().data(), v.data()};
+  ASSERT_TRUE(f.Evaluate(params, r, nullptr));
+  EXPECT_NEAR(r[0], 0.0, 1e-12);
+  EXPECT_NEAR(r[1], 0.0, 1e-12);
+  // Sliding left at 0.3 m/s and sinking at 0.1 m/s: r = (0.3 / 0.1, -0.1 / 0.2).
+  v = kR_e_w * (q * Eigen::Vector3d(7.0, 0.3, -0.1));
+  ASSERT_TRUE(f.Evaluate(params, r, nullptr));
+  EXPECT_NEAR(r[0], 3.0, 1e-9);
+  EXPECT_NEAR(r[1], -0.5, 1e-9);
+  qq = qq * Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, -2, 1).normalized()));
+  expectJacobiansOk(f, {qq.coeffs().data(), v.data()}, 0);
+}
+
 TEST(InertialFactors, LeverArmDopplerJacobian) {
   const Eigen::Vector3d u = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
   const Eigen::Vector3d w_b(0.02, -0.01, 0.5);
