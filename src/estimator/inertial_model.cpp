@@ -121,8 +121,12 @@ std::optional<imu::StaticAlignment> InertialModel::stationaryAlignment(GpsTime t
   return a;
 }
 
-void InertialModel::observeStatic(GpsTime t, const Eigen::Vector3d& pos_e) {
-  if (const auto a = stationaryAlignment(t, pos_e)) static_gyro_bias_ = a->gyro_bias;
+void InertialModel::observeStatic(GpsTime t, const Eigen::Vector3d& pos_e, double speed_mps) {
+  if (!(speed_mps <= opt_.standstill_max_speed_mps)) return;
+  if (const auto a = stationaryAlignment(t, pos_e)) {
+    static_gyro_bias_ = a->gyro_bias;
+    last_standstill_ns_ = t.ns;
+  }
 }
 
 bool InertialModel::zeroVelocity(const EpochState& s) const {
@@ -131,24 +135,33 @@ bool InertialModel::zeroVelocity(const EpochState& s) const {
 }
 
 std::optional<std::pair<Eigen::Quaterniond, Eigen::Vector3d>> InertialModel::staticAnchor(GpsTime t) const {
-  if (opt_.anchor_max_age_s <= 0.0 || samples_.empty()) return std::nullopt;
+  if (opt_.anchor_max_age_s <= 0.0 || samples_.empty() || !last_standstill_ns_) return std::nullopt;
   const int64_t t0 = std::max(samples_.front().stamp_ns, t.ns - static_cast<int64_t>(opt_.anchor_max_age_s * 1e9));
+  if (*last_standstill_ns_ < t0) return std::nullopt;
   const imu::ImuSamples recent = imu::sliceImu(samples_, t0, t.ns);
+  // The IMU-stationary interval around the confirmed standstill, up to that standstill only: the
+  // same interval may run on into a constant acceleration that the IMU cannot tell apart.
   const std::vector<imu::StationaryInterval> still = imu::detectStationary(recent);
-  if (still.empty()) return std::nullopt;
-  const imu::StationaryInterval& last = still.back();
+  const auto it = std::find_if(still.rbegin(), still.rend(), [&](const imu::StationaryInterval& x) {
+    return x.start_ns <= *last_standstill_ns_ && *last_standstill_ns_ <= x.end_ns + 500'000'000LL;
+  });
+  if (it == still.rend()) return std::nullopt;
+  auto byStamp = [](const imu::ImuSample& x, int64_t ts) { return x.stamp_ns < ts; };
+  const auto stop = std::min(recent.begin() + static_cast<std::ptrdiff_t>(it->end),
+                             std::upper_bound(recent.begin(), recent.end(), *last_standstill_ns_,
+                                              [](int64_t ts, const imu::ImuSample& x) { return ts < x.stamp_ns; }));
   // Its last 30 s at most: enough to average the gyro noise, short enough for the bias to hold.
-  const auto first = std::lower_bound(recent.begin() + static_cast<std::ptrdiff_t>(last.begin),
-                                      recent.begin() + static_cast<std::ptrdiff_t>(last.end),
-                                      recent[last.end - 1].stamp_ns - 30'000'000'000LL,
-                                      [](const imu::ImuSample& x, int64_t ts) { return x.stamp_ns < ts; });
+  const auto first = std::lower_bound(recent.begin() + static_cast<std::ptrdiff_t>(it->begin), stop,
+                                      (stop - 1)->stamp_ns - 30'000'000'000LL, byStamp);
+  if (stop - first < 20) return std::nullopt;
   const auto begin = static_cast<std::size_t>(first - recent.begin());
+  const auto end = static_cast<std::size_t>(stop - recent.begin());
   imu::AlignmentOptions ao;
   ao.latitude = frame_->origin().lat;
-  const auto a = imu::alignStatic(recent, begin, last.end, ao);
+  const auto a = imu::alignStatic(recent, begin, end, ao);
   if (!a) return std::nullopt;
   imu::NavState n0, n1;
-  n0.stamp_ns = recent[last.end - 1].stamp_ns;
+  n0.stamp_ns = recent[end - 1].stamp_ns;
   n0.q_w_b = Eigen::Quaterniond(a->R_w_b);
   imu::ImuBias b;
   b.gyro = a->gyro_bias;

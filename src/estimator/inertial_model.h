@@ -60,6 +60,15 @@ struct InertialOptions {
   bool zupt = true;                    ///< zero-velocity updates when the IMU is stationary
   double zupt_sigma_mps = 0.02;        ///< sigma of the zero-velocity factor
   double zupt_max_speed_mps = 0.5;     ///< no zero-velocity update above this predicted speed
+  /// A standstill that anchors the tilt and the gyro bias must be confirmed by the GNSS speed:
+  /// the IMU alone cannot tell standing from a constant acceleration (a 1.2 m/s^2 braking before
+  /// a corner changes |f| by only 0.07 m/s^2 and tilts the "level" by 7 deg).
+  double standstill_max_speed_mps = 0.2;
+  /// Non-holonomic constraint of a wheeled vehicle at every state (motion_factors.h): no velocity
+  /// along the body y and z axes. Off by default; the vehicle preset turns it on.
+  bool nhc = false;
+  double nhc_sigma_lateral_mps = 0.1;   ///< sigma of the body-y velocity
+  double nhc_sigma_vertical_mps = 0.1;  ///< sigma of the body-z velocity
 };
 
 /// What the first inertial state starts from.
@@ -96,8 +105,10 @@ class InertialModel {
   /// Bias-corrected gyro rate w_b at t (interpolated), for the lever-arm velocity.
   Eigen::Vector3d gyroRate(const EpochState& s) const;
 
-  /// Static alignment if the second of IMU data before t is stationary (kept for initInMotion).
-  void observeStatic(GpsTime t, const Eigen::Vector3d& pos_e);
+  /// Notes a standstill at t when the window's (GNSS) speed is below standstill_max_speed_mps and
+  /// the second of IMU data before t is stationary: its gyro bias and the time are kept for
+  /// initInMotion.
+  void observeStatic(GpsTime t, const Eigen::Vector3d& pos_e, double speed_mps);
   /// Zero-velocity update for state s: the second of IMU data before it is stationary and its
   /// (predicted) speed is below zupt_max_speed_mps. The speed test keeps a smooth cruise, which a
   /// noise-level IMU cannot tell from standing still, out.
@@ -117,9 +128,11 @@ class InertialModel {
   const imu::ImuSamples& samples_;
   std::unique_ptr<imu::LocalLevelFrame> frame_;
   std::optional<Eigen::Vector3d> static_gyro_bias_;
+  std::optional<int64_t> last_standstill_ns_;  ///< latest GNSS-confirmed standstill (observeStatic)
   /// The static alignment of the second of IMU data before t, if that second is stationary.
   std::optional<imu::StaticAlignment> stationaryAlignment(GpsTime t, const Eigen::Vector3d& pos_e) const;
-  /// The attitude at t (yaw arbitrary) and gyro bias carried from the last stationary interval.
+  /// The attitude at t (yaw arbitrary) and gyro bias carried from the IMU-stationary interval of the
+  /// last GNSS-confirmed standstill, cut at that standstill.
   std::optional<std::pair<Eigen::Quaterniond, Eigen::Vector3d>> staticAnchor(GpsTime t) const;
 };
 

@@ -161,7 +161,7 @@ void RtkEstimator::addDoppler(const gnss::SdEpoch& sd, EpochState& s) {
     auto* f = new DopplerFactor(u, x.sat_vel, x.sat_clock_drift_mps, -x.rover_doppler_hz * x.wavelength_m, sig);
     std::vector<double*> blocks = antennaBlocks(s, s.v);
     blocks.push_back(s.d);
-    window_.problem().AddResidualBlock(atAntenna(f, s, true), new ceres::HuberLoss(3.0), blocks);
+    epoch_gnss_.push_back(window_.problem().AddResidualBlock(atAntenna(f, s, true), new ceres::HuberLoss(3.0), blocks));
   }
 }
 
@@ -173,6 +173,7 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
   RtkEpochResult out;
   out.time = ts;
   information_fresh_ = false;
+  epoch_gnss_.clear();
   out.age_s = age_s;
   EpochState* prev = window_.latest();
   double dt = prev ? ts - prev->time : 0.0;
@@ -261,12 +262,14 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
   auto addCode = [&](CodeGroupRef& g) {
     g.factor = new DdCodeFactor(ddSatellites(g.sigs, g.sigma_m, false));
     g.id = window_.problem().AddResidualBlock(atAntenna(g.factor, s, false), nullptr, antennaBlocks(s, s.p));
+    epoch_gnss_.push_back(g.id);
   };
   auto addPhase = [&](PhaseGroupRef& g) {
     g.factor = new DdPhaseFactor(ddSatellites(g.sigs, g.sigma_m, true));
     std::vector<double*> params = antennaBlocks(s, s.p);
     for (Ambiguity* a : g.ambs) params.push_back(a->value);
     g.id = window_.problem().AddResidualBlock(atAntenna(g.factor, s, false), nullptr, params);
+    epoch_gnss_.push_back(g.id);
   };
   for (auto& g : code_groups) addCode(g);
   for (auto& g : phase_groups) addPhase(g);
@@ -300,6 +303,7 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
     if (wphase) {
       auto& pg = phase_groups[gi];
       dense_.removeResidualBlock(window_.problem(), pg.id);
+      std::erase(epoch_gnss_, pg.id);
       ++arcs_[{pg.sigs[si]->sat, pg.sigs[si]->band}].arc;  // a phase outlier is treated as a slip
       pg.sigs.erase(pg.sigs.begin() + wi);
       pg.sigma_m.erase(pg.sigma_m.begin() + wi);
@@ -313,6 +317,7 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
     } else {
       auto& cg = code_groups[gi];
       dense_.removeResidualBlock(window_.problem(), cg.id);
+      std::erase(epoch_gnss_, cg.id);
       cg.sigs.erase(cg.sigs.begin() + wi);
       cg.sigma_m.erase(cg.sigma_m.begin() + wi);
       cg.factor = nullptr;
@@ -342,8 +347,22 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
     resetWindow();
     return out;
   }
+  // rtk-ins: an epoch whose GNSS pulls the IMU biases past their bounds (new satellites at a
+  // street corner, most of them NLOS, bend attitude and accelerometer bias together) is dropped,
+  // and the state rests on the IMU. Restarting the window instead would throw away the attitude
+  // and re-align in the middle of the turn.
+  bool dropped = false;
+  if (out.valid && s.inertial && ins_->diverged(s)) {
+    dropped = true;
+    for (ceres::ResidualBlockId id : epoch_gnss_) dense_.removeResidualBlock(window_.problem(), id);
+    epoch_gnss_.clear();
+    out.rejected += static_cast<int>(sats.size());
+    solve(10);
+    out.valid = false;
+    out.note = "GNSS of this epoch disagreed with the IMU: dropped";
+  }
   if (out.valid) resolve(out, phase_groups);
-  last_pos_sigma_m_ = out.valid ? std::sqrt(std::max(0.0, out.pos_cov.trace())) : 1e9;
+  if (!dropped) last_pos_sigma_m_ = out.valid ? std::sqrt(std::max(0.0, out.pos_cov.trace())) : 1e9;
   if (s.inertial) {
     finishInertial(out, s);  // may reset the window
     return out;

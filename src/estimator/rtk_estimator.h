@@ -130,6 +130,7 @@ class RtkEstimator {
                        const std::optional<EpochState>& predicted, const std::optional<Eigen::Vector3d>& apriori_vel);
   EpochState* startInertial(GpsTime t, EpochState* prev, double dt, const Eigen::Vector3d& p0,
                             const std::optional<Eigen::Vector3d>& apriori_vel);
+  void addNonHolonomic(EpochState& s);  ///< rtk-ins, ins.nhc: the vehicle's no-side-slip factor on s
   std::optional<EpochState> predictState(const EpochState& prev, GpsTime t) const;
   Eigen::Vector3d antenna(const EpochState& s) const;
   /// The blocks and the factor of a GNSS factor on the antenna position (or velocity) of s.
@@ -146,6 +147,7 @@ class RtkEstimator {
   DenseWindowSolver dense_;
   bool information_fresh_ = false;
   std::optional<GpsTime> far_since_;
+  std::vector<ceres::ResidualBlockId> epoch_gnss_;  ///< GNSS residual blocks of the current epoch
   double last_pos_sigma_m_ = 1e9;     ///< position sigma of the last epoch's solution  ///< first epoch of the current run of far SPP fixes  ///< dense_.information() is at the window's current state
   gnss::CmpTracker cmp_;
   std::map<std::pair<gnss::SatId, char>, ArcState> arcs_;

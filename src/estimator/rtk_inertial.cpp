@@ -6,11 +6,13 @@
 // Motion factors between consecutive states i -> j:
 //   both inertial:        EcefImuFactor (IMU preintegration, its bias rows are the random walk)
 //                         and ClockDriftFactor; no constant-velocity factor; ZeroVelocityFactor on
-//                         j when the IMU and the prediction say it stands still;
+//                         j when the IMU and the prediction say it stands still; NonHolonomicFactor
+//                         on j with ins.nhc (also on the first inertial state);
 //   j the first inertial: none but ClockDriftFactor; j gets the alignment prior on q, b and is
 //                         tied to the earlier (antenna) states through the shared ambiguities;
 //   neither inertial:     ConstantVelocityFactor and ClockDriftFactor (rtk).
 #include <algorithm>
+#include <limits>
 
 #include "estimator/body_offset_factor.h"
 #include "estimator/motion_factors.h"
@@ -56,7 +58,11 @@ ceres::CostFunction* RtkEstimator::atAntenna(ceres::CostFunction* f, const Epoch
 EpochState* RtkEstimator::startInertial(GpsTime t, EpochState* prev, double dt, const Eigen::Vector3d& p0,
                                         const std::optional<Eigen::Vector3d>& apriori_vel) {
   if (!ins_->hasFrame()) ins_->setOrigin(p0);
-  ins_->observeStatic(t, p0);
+  // The window's speed (Doppler) confirms a standstill the IMU reports; the SPP velocity stands in
+  // before the window has a state.
+  const double speed = prev ? Eigen::Map<const Eigen::Vector3d>(prev->v).norm()
+                            : (apriori_vel ? apriori_vel->norm() : std::numeric_limits<double>::infinity());
+  ins_->observeStatic(t, p0, speed);
   const EpochState* oldest = window_.epochs().empty() ? nullptr : window_.epochs().front().get();
   // The velocity for the alignment comes from the window when it has a state: the acceleration
   // a_w = (v_now - v_old) / span then takes both ends from one estimator. The per-epoch SPP
@@ -83,6 +89,7 @@ EpochState* RtkEstimator::startInertial(GpsTime t, EpochState* prev, double dt, 
     s.d[0] = prev->d[0];
     window_.problem().AddResidualBlock(new ClockDriftFactor(dt, opt_.clock_drift_sigma), nullptr, prev->d, s.d);
   }
+  addNonHolonomic(s);
   return &s;
 }
 
@@ -101,8 +108,11 @@ EpochState& RtkEstimator::addState(GpsTime t, EpochState* prev, double dt, const
     window_.problem().AddResidualBlock(new ClockDriftFactor(dt, opt_.clock_drift_sigma), nullptr, prev->d, s.d);
     // Standing still (a stop at a crossing): without this, NLOS code drags the position while the
     // IMU factors alone let it drift at the accelerometer-bias level.
-    if (ins_->zeroVelocity(s))
+    if (ins_->zeroVelocity(s)) {
       window_.problem().AddResidualBlock(new ZeroVelocityFactor(ins_->options().zupt_sigma_mps), nullptr, s.v);
+      ins_->observeStatic(t, p0, Eigen::Map<const Eigen::Vector3d>(predicted->v).norm());
+    }
+    addNonHolonomic(s);
     return s;
   }
   if (ins_)
@@ -119,6 +129,14 @@ EpochState& RtkEstimator::addState(GpsTime t, EpochState* prev, double dt, const
     Eigen::Map<Eigen::Vector3d>(s.v) = *apriori_vel;
   }
   return s;
+}
+
+void RtkEstimator::addNonHolonomic(EpochState& s) {
+  const InertialOptions& o = ins_->options();
+  if (!o.nhc) return;
+  window_.problem().AddResidualBlock(
+      new NonHolonomicFactor(ins_->R_e_w().transpose(), o.nhc_sigma_lateral_mps, o.nhc_sigma_vertical_mps), nullptr,
+      {s.q, s.v});
 }
 
 void RtkEstimator::finishInertial(RtkEpochResult& out, EpochState& s) {

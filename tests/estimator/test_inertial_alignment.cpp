@@ -2,6 +2,8 @@
 // vehicle stands tilted for 10 s, then drives off turning at 0.2 rad/s. The tilt must come from
 // the standstill, carried by the gyros, not from the GNSS accelerations, which are set wrong by
 // 1 m/s^2 here (what NLOS Doppler does in a canyon): the TRIAD alignment then tilts by degrees.
+// The standstill must be confirmed by the GNSS speed (observeStatic): a constant acceleration
+// looks stationary to the IMU and would anchor a tilt of atan(a / g).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -84,6 +86,7 @@ TEST(InertialAlignment, TiltAfterAStandstillComesFromTheGyrosNotFromGnssAccelera
   InertialOptions anchored;
   InertialModel with(anchored, sim.samples);
   with.setOrigin(sim.frame.originEcef());
+  with.observeStatic(GpsTime{kT0 + 9'500'000'000}, sim.frame.originEcef(), 0.01);  // GNSS: standing
   const auto a = with.initInMotion(gt, v_now, v_old, span);
   ASSERT_TRUE(a);
   const Eigen::Matrix3d Ra = a->q_w_b.toRotationMatrix();
@@ -108,8 +111,45 @@ TEST(InertialAlignment, NoAnchorWithoutARecentStandstill) {
   o.anchor_max_age_s = 3.0;  // the standstill ended 4 s before
   InertialModel m(o, sim.samples);
   m.setOrigin(sim.frame.originEcef());
+  m.observeStatic(GpsTime{kT0 + 9'500'000'000}, sim.frame.originEcef(), 0.01);
   const int64_t t = kT0 + 14'000'000'000;
   const auto a = m.initInMotion(GpsTime{t}, sim.velocityEcef(t, 4.0), std::nullopt, 0.0);
   ASSERT_TRUE(a);
   EXPECT_DOUBLE_EQ(a->tilt_sigma_deg, o.init_tilt_sigma_deg);
+}
+
+// Braking at a constant 1.2 m/s^2, level, no rotation: every second of IMU data is "stationary"
+// (|f| differs from g by 0.07 m/s^2, within the detector's tolerance), but the vehicle moves.
+TEST(InertialAlignment, AConstantAccelerationTheGnssSeesMovingAnchorsNothing) {
+  imu::LocalLevelFrame frame{kOrigin};
+  const Eigen::Vector3d g = frame.gravity(Eigen::Vector3d::Zero());
+  const Eigen::Vector3d a_w(-1.2, 0.0, 0.0);  // heading east, slowing down
+  imu::ImuSamples samples;
+  for (int64_t t = kT0; t <= kT0 + 12'000'000'000; t += kStep) {
+    imu::ImuSample s;
+    s.stamp_ns = t;
+    s.gyro_b = frame.omegaIe();
+    s.accel_b = a_w - g;
+    samples.push_back(s);
+  }
+  const int64_t t = kT0 + 10'000'000'000;
+  const Eigen::Vector3d v_e = frame.R_w_e().transpose() * Eigen::Vector3d(6.0, 0.0, 0.0);
+  const Eigen::Vector3d v_old = frame.R_w_e().transpose() * Eigen::Vector3d(7.2, 0.0, 0.0);
+  auto align = [&](double gnss_speed) {
+    InertialOptions o;
+    InertialModel m(o, samples);
+    m.setOrigin(frame.originEcef());
+    for (int64_t ts = kT0 + 2'000'000'000; ts < t; ts += 100'000'000) m.observeStatic(GpsTime{ts}, frame.originEcef(), gnss_speed);
+    const auto a = m.initInMotion(GpsTime{t}, v_e, v_old, 1.0);
+    EXPECT_TRUE(a);
+    return a.value_or(InertialInit{});
+  };
+  // The GNSS says 6-8 m/s: no anchor, TRIAD from the GNSS acceleration, level within a degree.
+  const InertialInit moving = align(7.0);
+  EXPECT_DOUBLE_EQ(moving.tilt_sigma_deg, InertialOptions{}.init_tilt_sigma_deg);
+  EXPECT_LT(tiltErrorDeg(moving.q_w_b.toRotationMatrix(), Eigen::Matrix3d::Identity()), 1.0);
+  // Taken as a standstill (what the IMU alone concludes), the braking becomes a 7 deg tilt.
+  const InertialInit standing = align(0.0);
+  EXPECT_DOUBLE_EQ(standing.tilt_sigma_deg, InertialOptions{}.anchor_tilt_sigma_deg);
+  EXPECT_GT(tiltErrorDeg(standing.q_w_b.toRotationMatrix(), Eigen::Matrix3d::Identity()), 5.0);
 }
