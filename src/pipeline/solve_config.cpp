@@ -107,6 +107,7 @@ void SolveConfig::bind(config::Registry& r) {
   r.add("ins.zupt", ins.zupt, "zero-velocity updates when the IMU is stationary and the predicted speed low");
   r.add("ins.zupt_sigma_mps", ins.zupt_sigma_mps, "m/s", "sigma of a zero-velocity update");
   r.add("ins.zupt_max_speed_mps", ins.zupt_max_speed_mps, "m/s", "no zero-velocity update above this predicted speed");
+  r.add("ins.standstill_max_speed_mps", ins.standstill_max_speed_mps, "m/s", "a standstill that anchors tilt and gyro bias must be slower than this (GNSS speed)");
   r.add("ins.nhc", ins.nhc, "wheeled vehicle: no sideways or vertical velocity in the body frame (non-holonomic constraint)");
   r.add("ins.nhc_sigma_lateral_mps", ins.nhc_sigma_lateral_mps, "m/s", "sigma of the body-y velocity under the non-holonomic constraint");
   r.add("ins.nhc_sigma_vertical_mps", ins.nhc_sigma_vertical_mps, "m/s", "sigma of the body-z velocity under the non-holonomic constraint");
