@@ -65,7 +65,8 @@ struct InertialOptions {
   /// a corner changes |f| by only 0.07 m/s^2 and tilts the "level" by 7 deg).
   double standstill_max_speed_mps = 0.2;
   /// Non-holonomic constraint of a wheeled vehicle at every state (motion_factors.h): no velocity
-  /// along the body y and z axes. Off by default; the vehicle preset turns it on.
+  /// along the body y and z axes. Off by default: it helps in the tunnel and is noise in the
+  /// canyon (docs/rtk_ins.md, "Session 7").
   bool nhc = false;
   double nhc_sigma_lateral_mps = 0.1;   ///< sigma of the body-y velocity
   double nhc_sigma_vertical_mps = 0.1;  ///< sigma of the body-z velocity
