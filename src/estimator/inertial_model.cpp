@@ -123,15 +123,20 @@ std::optional<imu::StaticAlignment> InertialModel::stationaryAlignment(GpsTime t
 
 void InertialModel::observeStatic(GpsTime t, const Eigen::Vector3d& pos_e, double speed_mps) {
   if (!(speed_mps <= opt_.standstill_max_speed_mps)) return;
-  if (const auto a = stationaryAlignment(t, pos_e)) {
-    static_gyro_bias_ = a->gyro_bias;
-    last_standstill_ns_ = t.ns;
-  }
+  if (const auto a = stationaryAlignment(t, pos_e)) noteStandstill(t, *a);
 }
 
-bool InertialModel::zeroVelocity(const EpochState& s) const {
-  if (!opt_.zupt || Eigen::Map<const Eigen::Vector3d>(s.v).norm() > opt_.zupt_max_speed_mps) return false;
-  return stationaryAlignment(s.time, Eigen::Map<const Eigen::Vector3d>(s.p)).has_value();
+void InertialModel::noteStandstill(GpsTime t, const imu::StaticAlignment& a) {
+  static_gyro_bias_ = a.gyro_bias;
+  last_standstill_ns_ = t.ns;
+}
+
+bool InertialModel::zeroVelocity(const EpochState& s) {
+  const double speed = Eigen::Map<const Eigen::Vector3d>(s.v).norm();
+  if (!opt_.zupt || speed > opt_.zupt_max_speed_mps) return false;
+  const auto a = stationaryAlignment(s.time, Eigen::Map<const Eigen::Vector3d>(s.p));
+  if (a && speed <= opt_.standstill_max_speed_mps) noteStandstill(s.time, *a);
+  return a.has_value();
 }
 
 std::optional<std::pair<Eigen::Quaterniond, Eigen::Vector3d>> InertialModel::staticAnchor(GpsTime t) const {

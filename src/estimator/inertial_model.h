@@ -112,8 +112,9 @@ class InertialModel {
   void observeStatic(GpsTime t, const Eigen::Vector3d& pos_e, double speed_mps);
   /// Zero-velocity update for state s: the second of IMU data before it is stationary and its
   /// (predicted) speed is below zupt_max_speed_mps. The speed test keeps a smooth cruise, which a
-  /// noise-level IMU cannot tell from standing still, out.
-  bool zeroVelocity(const EpochState& s) const;
+  /// noise-level IMU cannot tell from standing still, out. Below standstill_max_speed_mps it also
+  /// notes the standstill, as observeStatic does.
+  bool zeroVelocity(const EpochState& s);
   /// In-motion alignment at t from the GNSS velocity v_e (and the previous one, dt before, if
   /// known, for the acceleration); nullopt while slower than init_speed_mps or without IMU data.
   std::optional<InertialInit> initInMotion(GpsTime t, const Eigen::Vector3d& v_e,
@@ -130,6 +131,7 @@ class InertialModel {
   std::unique_ptr<imu::LocalLevelFrame> frame_;
   std::optional<Eigen::Vector3d> static_gyro_bias_;
   std::optional<int64_t> last_standstill_ns_;  ///< latest GNSS-confirmed standstill (observeStatic)
+  void noteStandstill(GpsTime t, const imu::StaticAlignment& a);
   /// The static alignment of the second of IMU data before t, if that second is stationary.
   std::optional<imu::StaticAlignment> stationaryAlignment(GpsTime t, const Eigen::Vector3d& pos_e) const;
   /// The attitude at t (yaw arbitrary) and gyro bias carried from the IMU-stationary interval of the

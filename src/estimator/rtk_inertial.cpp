@@ -108,10 +108,8 @@ EpochState& RtkEstimator::addState(GpsTime t, EpochState* prev, double dt, const
     window_.problem().AddResidualBlock(new ClockDriftFactor(dt, opt_.clock_drift_sigma), nullptr, prev->d, s.d);
     // Standing still (a stop at a crossing): without this, NLOS code drags the position while the
     // IMU factors alone let it drift at the accelerometer-bias level.
-    if (ins_->zeroVelocity(s)) {
+    if (ins_->zeroVelocity(s))
       window_.problem().AddResidualBlock(new ZeroVelocityFactor(ins_->options().zupt_sigma_mps), nullptr, s.v);
-      ins_->observeStatic(t, p0, Eigen::Map<const Eigen::Vector3d>(predicted->v).norm());
-    }
     addNonHolonomic(s);
     return s;
   }
