@@ -103,6 +103,12 @@ class InertialModel {
   /// R_e_w R_w_b l_b of a state.
   Eigen::Vector3d leverArmEcef(const EpochState& s) const;
   Eigen::Vector3d antennaPosition(const EpochState& s) const { return Eigen::Map<const Eigen::Vector3d>(s.p) + leverArmEcef(s); }
+  /// The lever arm in ECEF before any attitude is estimated (rtk-ins before its alignment): the
+  /// up axis in b is the mean specific force of the second before t (gravity; a vehicle's own
+  /// accelerations tilt it by a/g), the heading is unknown. Returns R_e_w (l_b . up_b) e_up and
+  /// sets *h_var_m2 to the variance of each horizontal axis for the horizontal part of l_b,
+  /// |l_h|^2 / 2 for a direction spread over the circle. nullopt without IMU data at t.
+  std::optional<Eigen::Vector3d> levelLeverArmEcef(GpsTime t, double* h_var_m2) const;
   /// Bias-corrected gyro rate w_b at t (interpolated), for the lever-arm velocity.
   Eigen::Vector3d gyroRate(const EpochState& s) const;
 

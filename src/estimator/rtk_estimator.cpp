@@ -367,6 +367,7 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
     finishInertial(out, s);  // may reset the window
     return out;
   }
+  if (ins_ && out.valid) antennaToBodyOrigin(out);
   window_.marginalizeOld();
   return out;
 }

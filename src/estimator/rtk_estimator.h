@@ -65,7 +65,7 @@ struct RtkEpochResult {
   GpsTime time;
   bool valid = false;
   int quality = 0;  ///< 1 fixed, 2 float, 4 code-only DGNSS, 7 IMU only (RTKLIB Q codes)
-  /// ECEF: the antenna for rtk; the IMU (body origin) for inertial states.
+  /// ECEF: the antenna for rtk; the IMU (body origin) for rtk-ins, before its alignment too.
   Eigen::Vector3d pos = Eigen::Vector3d::Zero();
   Eigen::Matrix3d pos_cov = Eigen::Matrix3d::Zero();
   Eigen::Vector3d vel = Eigen::Vector3d::Zero();
@@ -130,6 +130,7 @@ class RtkEstimator {
                        const std::optional<EpochState>& predicted, const std::optional<Eigen::Vector3d>& apriori_vel);
   EpochState* startInertial(GpsTime t, EpochState* prev, double dt, const Eigen::Vector3d& p0,
                             const std::optional<Eigen::Vector3d>& apriori_vel);
+  void antennaToBodyOrigin(RtkEpochResult& out) const;  ///< rtk-ins before the alignment
   void addNonHolonomic(EpochState& s);  ///< rtk-ins, ins.nhc: the vehicle's no-side-slip factor on s
   std::optional<EpochState> predictState(const EpochState& prev, GpsTime t) const;
   Eigen::Vector3d antenna(const EpochState& s) const;

@@ -157,6 +157,18 @@ void RtkEstimator::finishInertial(RtkEpochResult& out, EpochState& s) {
   window_.marginalizeOld();
 }
 
+// Before the alignment the window holds antenna states without attitude, yet rtk-ins reports the
+// body origin at every epoch: the lever arm's vertical part comes off exactly, its horizontal
+// part (whose direction needs the heading) widens the horizontal covariance.
+void RtkEstimator::antennaToBodyOrigin(RtkEpochResult& out) const {
+  double h_var = 0.0;
+  const auto l_e = ins_->levelLeverArmEcef(out.time, &h_var);
+  if (!l_e) return;
+  out.pos -= *l_e;
+  const Eigen::Matrix3d R = ins_->R_e_w();
+  out.pos_cov += R * Eigen::Vector3d(h_var, h_var, 0.0).asDiagonal() * R.transpose();
+}
+
 RtkEpochResult RtkEstimator::processImuOnly(GpsTime t) {
   RtkEpochResult out;
   out.time = t;

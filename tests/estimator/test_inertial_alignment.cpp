@@ -153,3 +153,34 @@ TEST(InertialAlignment, AConstantAccelerationTheGnssSeesMovingAnchorsNothing) {
   EXPECT_DOUBLE_EQ(standing.tilt_sigma_deg, InertialOptions{}.anchor_tilt_sigma_deg);
   EXPECT_GT(tiltErrorDeg(standing.q_w_b.toRotationMatrix(), Eigen::Matrix3d::Identity()), 5.0);
 }
+
+// Before the alignment rtk-ins reports the body origin through the lever arm's vertical part, with
+// the up axis from gravity: here an IMU mounted upside down (z towards the ground) and tilted.
+TEST(InertialAlignment, LeverArmBeforeTheAlignmentTakesItsVerticalPartFromGravity) {
+  imu::LocalLevelFrame frame{kOrigin};
+  const Eigen::Vector3d g = frame.gravity(Eigen::Vector3d::Zero());
+  const Eigen::Matrix3d R_w_b = imu::expSO3(Eigen::Vector3d(M_PI + 0.04, -0.03, 0.7));
+  imu::ImuSamples samples;
+  for (int64_t t = kT0; t <= kT0 + 3'000'000'000; t += kStep) {
+    imu::ImuSample s;
+    s.stamp_ns = t;
+    s.gyro_b = R_w_b.transpose() * frame.omegaIe();
+    s.accel_b = R_w_b.transpose() * (-g);
+    samples.push_back(s);
+  }
+  InertialOptions o;
+  o.lever_arm_b = Eigen::Vector3d(0.3, 0.1, -0.5);  // the antenna above the IMU in the z-down frame
+  InertialModel m(o, samples);
+  EXPECT_FALSE(m.levelLeverArmEcef(GpsTime{kT0 + 2'000'000'000}, nullptr));  // no local frame yet
+  m.setOrigin(frame.originEcef());
+  double h_var = -1.0;
+  const auto l_e = m.levelLeverArmEcef(GpsTime{kT0 + 2'000'000'000}, &h_var);
+  ASSERT_TRUE(l_e);
+  const Eigen::Vector3d l_w = R_w_b * o.lever_arm_b;
+  const Eigen::Vector3d got_w = frame.R_w_e() * *l_e;
+  EXPECT_NEAR(got_w.z(), l_w.z(), 1e-6);
+  EXPECT_GT(got_w.z(), 0.45);  // the antenna is above
+  EXPECT_NEAR(got_w.head<2>().norm(), 0.0, 1e-9);
+  EXPECT_NEAR(h_var, l_w.head<2>().squaredNorm() / 2.0, 1e-6);
+  EXPECT_FALSE(m.levelLeverArmEcef(GpsTime{kT0 + 10'000'000'000}, nullptr));  // past the IMU data
+}
