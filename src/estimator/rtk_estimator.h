@@ -50,7 +50,10 @@ struct RtkOptions {
   double min_fix_elevation_deg = 15.0;  ///< lower ambiguities are dropped first in partial fixing
   bool glonass_ar = false;           ///< fix GLONASS FDMA ambiguities (inter-frequency biases!)
   bool fix_and_hold = true;          ///< constrain validated fixes in later epochs
-  double hold_sigma_cyc = 0.02;      ///< sigma of the hold constraint, cycles
+  /// Sigma of the hold constraint, cycles. Loose enough that a held wrong fix (in a canyon every
+  /// fix is wrong, docs/rtk_ins.md) does not freeze the window's position error: 0.02 held the
+  /// error of the first fix for the rest of the run (20 canyon seeds: 10.50 -> 8.58 m rtk).
+  double hold_sigma_cyc = 0.2;
   double validation_sigma = 4.0;     ///< fixed phase residual bound, sigma
   int max_validation_rounds = 3;     ///< a refused fix loses its worst ambiguity and retries
   bool wide_lane_first = false;      ///< try wide lane first, then all; default: all, then wide lane
