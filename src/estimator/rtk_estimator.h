@@ -42,7 +42,10 @@ struct RtkOptions {
   double amb_prior_sigma_m = 30.0;   ///< initial prior of a new ambiguity, m
   double outlier_sigma = 4.0;        ///< reject DD residuals beyond this many sigma
   double innovation_gate_sigma = 4.0;  ///< rtk-ins: code innovation gate against the IMU prediction, 0 off
-  double innovation_gate_floor_m = 1.0;  ///< least prediction sigma in that gate, m
+  /// Least prediction sigma in that gate, m. The window's own sigma is centimetres while its error
+  /// in a canyon is metres; with a 1 m floor a window off by 10-20 m rejected the satellites that
+  /// would have pulled it back (20 canyon seeds, rtk-ins: 8.71 m with 1 m, 7.56 m with 5 m).
+  double innovation_gate_floor_m = 5.0;
   int max_outlier_rounds = 4;
   double ratio_threshold = 3.0;      ///< LAMBDA ratio test
   double min_success_rate = 0.99;    ///< bootstrapped success rate of the fixed subset
