@@ -122,13 +122,8 @@ std::optional<imu::StaticAlignment> InertialModel::stationaryAlignment(GpsTime t
 }
 
 std::optional<Eigen::Vector3d> InertialModel::levelLeverArmEcef(GpsTime t, double* h_var_m2) const {
-  auto byStamp = [](const imu::ImuSample& x, int64_t ts) { return x.stamp_ns < ts; };
-  const auto lo = std::lower_bound(samples_.begin(), samples_.end(), t.ns - 1'000'000'000, byStamp);
-  const auto hi = std::lower_bound(lo, samples_.end(), t.ns + 1, byStamp);
-  if (!frame_ || hi - lo < 2) return std::nullopt;
-  Eigen::Vector3d f = Eigen::Vector3d::Zero();
-  for (auto it = lo; it != hi; ++it) f += it->accel_b;
-  if (!(f.norm() > 0.0)) return std::nullopt;
+  Eigen::Vector3d f, w;
+  if (!frame_ || !meanImu(samples_, t.ns - 1'000'000'000, t.ns, f, w) || !(f.norm() > 0.0)) return std::nullopt;
   const double l_up = opt_.lever_arm_b.dot(f.normalized());
   if (h_var_m2) *h_var_m2 = std::max(0.0, opt_.lever_arm_b.squaredNorm() - l_up * l_up) / 2.0;
   return R_e_w() * Eigen::Vector3d(0.0, 0.0, l_up);
