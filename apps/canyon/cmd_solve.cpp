@@ -21,7 +21,7 @@ namespace canyon::app {
 namespace {
 
 struct SolveArgs {
-  std::string mode, config_file, preset, rover, base, base_pos, imu, camera, dataset, out, summary;
+  std::string mode, config_file, preset, rover, base, base_pos, imu, camera, dataset, out, summary, events;
   std::vector<std::string> nav, sets;
   std::string systems, stochastic, detector;
   double elevation_mask = -1.0;
@@ -99,6 +99,7 @@ int runSolve(const SolveArgs& a, const CLI::App& cmd) {
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::fprintf(stderr, "%s\n", summaryLine("solve", cfg.mode, st).c_str());
   if (!a.summary.empty()) writeSummaryJson(a.summary, cfg, reg, st);
+  if (!a.events.empty()) writeEventsCsv(a.events, st);
   return kExitOk;
 }
 
@@ -126,6 +127,7 @@ Command addSolveCommand(CLI::App& root) {
       ->check(CLI::IsMember(pipeline::presetNames()));
   c->add_option("--set", args->sets, "KEY=VALUE configuration override (repeatable)");
   c->add_option("--summary", args->summary, "write a JSON summary of the run");
+  c->add_option("--events", args->events, "rtk modes: write the estimator's events (window restarts, dropped epochs) as CSV");
   c->add_flag("--print-config", args->print_config, "print the effective configuration and exit");
   c->add_flag("--strict", args->strict, "treat warnings about damaged input as errors (exit 3)");
   return {c, [args, c] { return runSolve(*args, *c); }};

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <fstream>
+#include <map>
 #include <stdexcept>
 
 #include "common/json_writer.h"
@@ -39,11 +40,23 @@ void writeSummaryJson(const std::string& path, const pipeline::SolveConfig& cfg,
   j.endObject();
   j.value("rejected_observations", st.rejected_obs).value("gated_fixes", st.gated_fixes);
   j.value("window_restarts", st.window_restarts);
+  std::map<std::string, std::size_t> events;
+  for (const auto& e : st.events) ++events[e.what];
+  j.beginObject("events");
+  for (const auto& [what, n] : events) j.value(what, n);
+  j.endObject();
   j.value("warnings", st.warnings).value("seconds", st.seconds);
   j.endObject();
   std::ofstream f(path);
   if (!f) throw std::runtime_error("cannot write summary " + path);
   f << j.str();
+}
+
+void writeEventsCsv(const std::string& path, const pipeline::RunStats& st) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error("cannot write events " + path);
+  f << "# canyon solve: estimator events; GPS week, seconds of week, event\n";
+  for (const auto& e : st.events) f << fmt::format("{},{:.3f},{}\n", e.time.week(), e.time.tow(), e.what);
 }
 
 }  // namespace canyon::app

@@ -11,5 +11,7 @@ namespace canyon::app {
 std::string summaryLine(const std::string& command, const std::string& mode, const pipeline::RunStats& st);
 void writeSummaryJson(const std::string& path, const pipeline::SolveConfig& cfg, const config::Registry& reg,
                       const pipeline::RunStats& st);
+/// The estimator's events (window restarts and their causes, epochs whose GNSS was dropped) as CSV.
+void writeEventsCsv(const std::string& path, const pipeline::RunStats& st);
 
 }  // namespace canyon::app

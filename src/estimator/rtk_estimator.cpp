@@ -190,9 +190,12 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
     far_from_spp = far;
     if (!far) far_since_.reset();
     else if (!far_since_) far_since_ = ts;
-    if (dt <= 0.0 || dt > opt_.max_gap_s || (far && ts - *far_since_ >= opt_.reset_after_s)) {
+    // (1 ms of slack: RINEX epochs of 30 s data land a nanosecond or so past 30 s after parsing,
+    // which restarted the window at every epoch with the 30 s default.)
+    if (dt <= 0.0 || dt > opt_.max_gap_s + 1e-3 || (far && ts - *far_since_ >= opt_.reset_after_s)) {
       far_since_.reset();
       out.restarted = true;
+      out.note = far ? "prediction far from the SPP fix: window reset" : "time gap: window reset";
       resetWindow();
       prev = nullptr;
       p0 = apriori;

@@ -128,7 +128,7 @@ RunStats runRtkIns(const SolveConfig& cfg, const GnssInputs& in, const InsInputs
       for (GpsTime tb = *last_t + dt_nom; t - tb > 0.5 * dt_nom; tb = tb + dt_nom) {
         writeRate(tb);
         const auto r = rtk.processImuOnly(tb);
-        st.window_restarts += r.restarted ? 1 : 0;
+        st.noteEvent(tb, r.restarted, r.note);
         if (!r.valid) break;
         writeResult(r);
         last_t = tb;
@@ -145,7 +145,7 @@ RunStats runRtkIns(const SolveConfig& cfg, const GnssInputs& in, const InsInputs
     } else {
       r = rtk.processImuOnly(t);
     }
-    st.window_restarts += r.restarted ? 1 : 0;
+    st.noteEvent(t, r.restarted, r.note);
     if (r.valid) {
       writeResult(r);
       last_t = t;

@@ -2,8 +2,18 @@
 // What a run did, for the one-line summary on stderr and the --summary JSON.
 #include <array>
 #include <cstddef>
+#include <string>
+#include <vector>
+
+#include "common/time.h"
 
 namespace canyon::pipeline {
+
+/// A decision of the estimator at one epoch: a window restart, an epoch's GNSS dropped.
+struct EstimatorEvent {
+  GpsTime time;
+  std::string what;
+};
 
 struct RunStats {
   std::size_t epochs = 0;          ///< rover epochs processed
@@ -14,6 +24,13 @@ struct RunStats {
   std::size_t gated_fixes = 0;     ///< spp: fixes the Doppler filter rejected (position coasted)
   std::size_t window_restarts = 0; ///< rtk modes: sliding-window restarts (gaps, divergence, SPP disagreement)
   double seconds = 0.0;            ///< wall time of the whole run
+  std::vector<EstimatorEvent> events;  ///< rtk modes, in time order (`canyon solve --events`)
+
+  /// Records the epoch's restart or note, if it has one.
+  void noteEvent(GpsTime t, bool restarted, const std::string& note) {
+    window_restarts += restarted ? 1 : 0;
+    if (restarted || !note.empty()) events.push_back({t, note.empty() ? "window reset" : note});
+  }
 
   double fixRate() const {
     return solutions ? static_cast<double>(by_quality[1]) / static_cast<double>(solutions) : 0.0;

@@ -155,6 +155,42 @@ TEST(Cli, SolveWritesEveryFormatAndEvalReadsThem) {
   EXPECT_EQ(run("eval --truth " + malformed("trajectory/empty.pos") + " --solution " + (d / "r.pos").string()).rc, 3);
 }
 
+// --events: every window restart with its cause. GEONET is 30 s data; with rtk.max_gap_s at 20 s
+// each epoch after the first is a time gap, with the default 30 s none is.
+TEST(Cli, EventsListWindowRestartsWithTheirCause) {
+  const auto g = geonet();
+  if (!g) GTEST_SKIP() << "skipped: data not found";
+  const fs::path d = tmpDir();
+  const std::string base = "solve --mode rtk --rover " + (*g / "07590920.05o").string() + " --nav " +
+                           (*g / "07590920.05n").string() + " --base " + (*g / "30400920.05o").string() + " --out " +
+                           (d / "r.pos").string() + " --events " + (d / "e.csv").string();
+  auto lines = [&](const std::string& what) {
+    std::ifstream f(d / "e.csv");
+    std::string line;
+    int n = 0, all = 0;
+    std::getline(f, line);
+    EXPECT_EQ(line.rfind("# canyon solve: estimator events", 0), 0u) << line;
+    while (std::getline(f, line)) {
+      ++all;
+      n += line.find(what) != std::string::npos && line.rfind("1316,", 0) == 0;  // GPS week of 2005-04-02
+    }
+    EXPECT_EQ(n, all);
+    return n;
+  };
+  const CliRun gaps = run(base + " --set rtk.max_gap_s=20 --summary " + (d / "s.json").string());
+  ASSERT_EQ(gaps.rc, 0) << gaps.out;
+  const int n = lines("time gap: window reset");
+  EXPECT_GE(n, 110);  // 120 epochs; a few may lack a base pair or an SPP fix
+  EXPECT_NE(gaps.out.find(std::to_string(n) + " window restarts"), std::string::npos) << gaps.out;
+  std::ifstream js(d / "s.json");
+  std::stringstream j;
+  j << js.rdbuf();
+  EXPECT_NE(j.str().find("\"time gap: window reset\": " + std::to_string(n)), std::string::npos) << j.str();
+  const CliRun plain = run(base);
+  ASSERT_EQ(plain.rc, 0) << plain.out;
+  EXPECT_EQ(lines("window reset"), 0);
+}
+
 TEST(Cli, SimulateWritesADatasetFolder) {
   const fs::path dir = tmpDir() / "sim_open_sky";
   fs::remove_all(dir);
