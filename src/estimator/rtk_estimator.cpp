@@ -195,7 +195,9 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
     if (dt <= 0.0 || dt > opt_.max_gap_s + 1e-3 || (far && ts - *far_since_ >= opt_.reset_after_s)) {
       far_since_.reset();
       out.restarted = true;
-      out.note = far ? "prediction far from the SPP fix: window reset" : "time gap: window reset";
+      out.note = dt <= 0.0 ? "time not increasing: window reset"
+                 : far     ? "prediction far from the SPP fix: window reset"
+                           : "time gap: window reset";
       resetWindow();
       prev = nullptr;
       p0 = apriori;
