@@ -79,8 +79,12 @@ double evaluateCost(const ceres::Problem& problem, const std::vector<ceres::Resi
   return evaluateCost(residualTerms(problem, residual_blocks));
 }
 
-double accumulate(const std::vector<ResidualTerm>& terms, const BlockLayout& layout, Eigen::MatrixXd& H,
-                  Eigen::VectorXd& g) {
+namespace {
+
+// sign * J^T J into H's lower triangle (and, with mirror, each touched block's transpose into the
+// upper one) and sign * J^T r into g; returns the terms' cost.
+double addTerms(const std::vector<ResidualTerm>& terms, const BlockLayout& layout, double sign, bool mirror,
+                Eigen::MatrixXd& H, Eigen::VectorXd& g) {
   // Scratch reused across residual blocks: no allocation once it has grown to the largest block.
   std::vector<double> r, ambient, tangent, plus, gram;
   std::vector<double*> jac_ptrs;
@@ -160,16 +164,43 @@ double accumulate(const std::vector<ResidualTerm>& terms, const BlockLayout& lay
     // Lower triangle only (runs are in layout order); the upper one is copied once at the end.
     for (std::size_t a = 0; a < runs.size(); ++a) {
       const Run& ra = runs[a];
-      g.segment(ra.offset, ra.size) += gt.segment(ra.col, ra.size);
+      if (sign > 0.0)
+        g.segment(ra.offset, ra.size) += gt.segment(ra.col, ra.size);
+      else
+        g.segment(ra.offset, ra.size) -= gt.segment(ra.col, ra.size);
       for (std::size_t c = 0; c <= a; ++c) {
         const Run& rc = runs[c];
-        H.block(ra.offset, rc.offset, ra.size, rc.size) += G.block(ra.col, rc.col, ra.size, rc.size);
+        auto Hac = H.block(ra.offset, rc.offset, ra.size, rc.size);
+        const auto Gac = G.block(ra.col, rc.col, ra.size, rc.size);
+        if (!mirror) {
+          Hac += Gac;
+        } else if (c < a) {
+          if (sign > 0.0) Hac += Gac; else Hac -= Gac;
+          H.block(rc.offset, ra.offset, rc.size, ra.size) = Hac.transpose();
+        } else {  // a diagonal block: its lower triangle, then mirrored
+          if (sign > 0.0) Hac.triangularView<Eigen::Lower>() += Gac; else Hac.triangularView<Eigen::Lower>() -= Gac;
+          Hac.triangularView<Eigen::StrictlyUpper>() = Hac.transpose();
+        }
       }
     }
   }
+  return cost;
+}
+
+}  // namespace
+
+double accumulate(const std::vector<ResidualTerm>& terms, const BlockLayout& layout, Eigen::MatrixXd& H,
+                  Eigen::VectorXd& g) {
+  const double cost = addTerms(terms, layout, 1.0, false, H, g);
   H.triangularView<Eigen::StrictlyUpper>() = H.transpose();
   return cost;
 }
+
+double updateLinearization(const std::vector<ResidualTerm>& terms, const BlockLayout& layout, double sign,
+                           Eigen::MatrixXd& H, Eigen::VectorXd& g) {
+  return addTerms(terms, layout, sign, true, H, g);
+}
+
 
 double evaluateCost(const std::vector<ResidualTerm>& terms) {
   std::vector<double> r;

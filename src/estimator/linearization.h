@@ -68,4 +68,11 @@ double accumulate(const std::vector<ResidualTerm>& terms, const BlockLayout& lay
                   Eigen::VectorXd& g);
 double evaluateCost(const std::vector<ResidualTerm>& terms);
 
+/// Adds (sign +1) or takes out (sign -1) the share of a few residual terms in a symmetric H and g,
+/// writing both triangles of only the blocks they touch, and returns their cost. The result is
+/// the bits accumulate() would give through a zeroed matrix added or subtracted, without its
+/// n x n scratch and triangle copy: an outlier round changes one DD of a window of hundreds.
+double updateLinearization(const std::vector<ResidualTerm>& terms, const BlockLayout& layout, double sign,
+                           Eigen::MatrixXd& H, Eigen::VectorXd& g);
+
 }  // namespace canyon::estimator

@@ -67,7 +67,7 @@ DenseSolverSummary DenseWindowSolver::solve(ceres::Problem& problem, const std::
     return accumulate(residuals, layout_, H_, g_);
   };
   const bool warm = opt.reuse_linearization && kept_ && layout_.blocks() == previous_blocks;
-  double cost = warm ? evaluateCost(residuals) : linearize();
+  double cost = warm ? kept_cost_ : linearize();
   sum.initial_cost = sum.final_cost = cost;
   // From here on H_ and g_ are the linearization at the current parameter values: a rejected
   // step is undone, an accepted one is followed by a new linearization or ends the solve.
@@ -123,24 +123,17 @@ DenseSolverSummary DenseWindowSolver::solve(ceres::Problem& problem, const std::
     }
     cost = linearize();
   }
-  sum.final_cost = cost;
+  sum.final_cost = kept_cost_ = cost;
   return sum;
 }
 
 void DenseWindowSolver::removeResidualBlock(ceres::Problem& problem, ceres::ResidualBlockId id) {
-  if (kept_) {
-    const int n = layout_.tangentSize();
-    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
-    Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
-    accumulate(problem, {id}, layout_, H, g);
-    H_ -= H;
-    g_ -= g;
-  }
+  if (kept_) kept_cost_ -= updateLinearization(residualTerms(problem, {id}), layout_, -1.0, H_, g_);
   problem.RemoveResidualBlock(id);
 }
 
 void DenseWindowSolver::addedResidualBlock(const ceres::Problem& problem, ceres::ResidualBlockId id) {
-  if (kept_) accumulate(problem, {id}, layout_, H_, g_);
+  if (kept_) kept_cost_ += updateLinearization(residualTerms(problem, {id}), layout_, 1.0, H_, g_);
 }
 
 }  // namespace canyon::estimator

@@ -77,6 +77,7 @@ class DenseWindowSolver {
   Eigen::MatrixXd H_;
   Eigen::VectorXd g_;
   bool kept_ = false;  ///< H_ and g_ are the linearization at the parameters' current values
+  double kept_cost_ = 0.0;  ///< and this is the cost there
 };
 
 }  // namespace canyon::estimator

@@ -200,6 +200,38 @@ TEST(Linearization, MatchesCeresJacobianInTangentSpace) {
   EXPECT_NEAR(evaluateCost(p, bearings), cost, 1e-12 * std::max(1.0, cost));
 }
 
+// updateLinearization() takes a block out of (and puts one into) a kept H and g with the very
+// bits of the old way, a zeroed scratch matrix accumulated and subtracted, and keeps H symmetric.
+TEST(Linearization, UpdateTakesOutABlockBitForBit) {
+  Scene s;
+  ceres::Problem p(problemOptions());
+  s.build(p, false);
+  std::vector<ceres::ResidualBlockId> all;
+  p.GetResidualBlocks(&all);
+  BlockLayout layout;
+  layout.add(p, s.x);
+  layout.add(p, s.q);
+  const int n = layout.tangentSize();
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
+  accumulate(p, all, layout, H, g);
+  for (auto id : all) {  // every kind of block: the range (one run) and the bearing (two runs)
+    Eigen::MatrixXd Hb = Eigen::MatrixXd::Zero(n, n);
+    Eigen::VectorXd gb = Eigen::VectorXd::Zero(n);
+    const double cb = accumulate(p, {id}, layout, Hb, gb);
+    Eigen::MatrixXd Hu = H;
+    Eigen::VectorXd gu = g;
+    const double cu = updateLinearization(residualTerms(p, {id}), layout, -1.0, Hu, gu);
+    EXPECT_EQ(cu, cb);
+    EXPECT_TRUE((Hu.array() == (H - Hb).array()).all());
+    EXPECT_TRUE((gu.array() == (g - gb).array()).all());
+    EXPECT_TRUE((Hu.array() == Hu.transpose().array()).all());
+    updateLinearization(residualTerms(p, {id}), layout, 1.0, Hu, gu);
+    EXPECT_TRUE((Hu.array() == (H - Hb + Hb).array()).all());
+    EXPECT_LT((Hu - H).norm(), 1e-12 * H.norm());
+  }
+}
+
 // A robust loss enters as the IRLS weight rho'(s): H = rho' J^T J for a single residual block.
 TEST(Linearization, RobustLossWeightsTheBlock) {
   double x[1] = {3.0};
