@@ -1,6 +1,7 @@
 #include "estimator/block_cholesky.h"
 
 #include <stdexcept>
+#include <vector>
 
 #include <Eigen/Cholesky>
 
@@ -16,21 +17,34 @@ bool BlockCholesky::compute(const Eigen::MatrixXd& A, const std::vector<int>& st
   for (std::size_t i = 1; i < starts_.size(); ++i)
     if (starts_[i] <= starts_[i - 1]) throw std::invalid_argument("BlockCholesky: supernode starts must ascend");
   k_ = static_cast<int>(starts_.size()) - 1;
-  L_ = A;
-  if (shift.size() != 0) L_.diagonal() += shift;
 
   // Pattern of A's lower triangle, then the fill-in of the elimination: block column k makes
   // (i, j) non-zero wherever (i, k) and (j, k) are.
   nz_.assign(static_cast<std::size_t>(k_ * k_), 0);
+  std::vector<char> in_a(static_cast<std::size_t>(k_ * k_), 0);
   for (int i = 0; i < k_; ++i)
     for (int j = 0; j <= i; ++j)
-      nz_[static_cast<std::size_t>(i * k_ + j)] =
-          i == j || (L_.block(start(i), start(j), size(i), size(j)).array() != 0.0).any();
+      in_a[static_cast<std::size_t>(i * k_ + j)] = nz_[static_cast<std::size_t>(i * k_ + j)] =
+          i == j || (A.block(start(i), start(j), size(i), size(j)).array() != 0.0).any();
   for (int k = 0; k < k_; ++k)
     for (int i = k + 1; i < k_; ++i)
       if (nz(i, k))
         for (int j = k + 1; j <= i; ++j)
           if (nz(j, k)) nz_[static_cast<std::size_t>(i * k_ + j)] = 1;
+  // Only the blocks the factor uses: A's where it has them, zeros where elimination fills in. The
+  // rest of L_ (the upper triangle, the blocks that stay zero) is never read; not copying it
+  // halves the memory traffic of a window whose states couple to their neighbours only.
+  L_.resize(n, n);
+  for (int i = 0; i < k_; ++i)
+    for (int j = 0; j <= i; ++j) {
+      if (!nz(i, j)) continue;
+      auto Lij = L_.block(start(i), start(j), size(i), size(j));
+      if (in_a[static_cast<std::size_t>(i * k_ + j)])
+        Lij = A.block(start(i), start(j), size(i), size(j));
+      else
+        Lij.setZero();
+    }
+  if (shift.size() != 0) L_.diagonal() += shift;
 
   for (int k = 0; k < k_; ++k) {
     auto Lkk = L_.block(start(k), start(k), size(k), size(k));
