@@ -3,10 +3,11 @@
 # fix rate, wrong-fix rate and 3D RMS of each, scored as `canyon demo` scores them (rtk at the
 # antenna, rtk-ins at the body origin). One seed decides little in a canyon, where every outlier
 # and fix decision amplifies small differences; the mean over seeds is the figure to compare.
-# Twenty by default: a change of rounding alone moves the rtk-ins mean of ten seeds by 1-2 m
-# (docs/rtk_ins.md, "Twenty seeds"). About 5 minutes on the 2-core machine.
+# Forty by default: a change of rounding alone moves the rtk-ins mean of ten seeds by 1-2 m
+# (docs/rtk_ins.md, "Twenty seeds"), and seeds 21-40 turned a wrong-fix verdict of seeds 1-20
+# ("Session 9"). About 10 minutes on the 2-core machine.
 #
-#   bench/urban_modes.sh [BUILD_DIR] [SECONDS] [SEEDS...]   (defaults: build, 120, seeds 1 to 20)
+#   bench/urban_modes.sh [BUILD_DIR] [SECONDS] [SEEDS...]   (defaults: build, 120, seeds 1 to 40)
 #   extra solve settings, for both modes and for rtk-ins only:
 #     BOTH_SET="gnss.stochastic=cmp" RTK_INS_SET="rtk.innovation_gate_sigma=0" bench/urban_modes.sh
 set -euo pipefail
@@ -14,7 +15,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-$here/../build}
 secs=${2:-120}
 shift $(( $# > 2 ? 2 : $# )) || true
-seeds=${*:-$(seq -s ' ' 1 20)}
+seeds=${*:-$(seq -s ' ' 1 40)}
 canyon=$build/apps/canyon/canyon
 [ -x "$canyon" ] || { echo "build canyon first ($canyon)" >&2; exit 2; }
 out=$(mktemp -d)
@@ -39,5 +40,8 @@ for s in $seeds; do
   echo "| $s | $rf | $rw | $rr | $if_ | $iw | $ir |" | tee -a "$out/rows"
   rm -rf "$d"
 done
-awk -F'|' '{for (i = 3; i <= 8; ++i) m[i] += $i; n++}
-  END {printf "| mean |"; for (i = 3; i <= 8; ++i) printf " %.2f |", m[i] / n; print ""}' "$out/rows"
+# The mean of per-seed wrong-fix rates weighs a seed with two fixes like one with two hundred;
+# the pooled row counts wrong fixes over all fixed epochs (every seed has the same epoch count).
+awk -F'|' '{for (i = 3; i <= 8; ++i) m[i] += $i; rw += $3 * $4; iw += $6 * $7; n++}
+  END {printf "| mean |"; for (i = 3; i <= 8; ++i) printf " %.2f |", m[i] / n; print "";
+       printf "| pooled | | %.2f | | | %.2f | |\n", (m[3] > 0 ? rw / m[3] : 0), (m[6] > 0 ? iw / m[6] : 0)}' "$out/rows"
