@@ -130,6 +130,10 @@ class RtkEstimator {
   double solve(int max_iterations, bool reuse_linearization = false);
   void addDoppler(const gnss::SdEpoch& sd, EpochState& s);
   void resolve(RtkEpochResult& out, const std::vector<PhaseGroupRef>& groups);
+  class WindowCovariance;  ///< H^-1 columns of the window (rtk_fixing.cpp)
+  /// Covariance of the latest state's position from the window's information matrix, for the
+  /// epochs that resolve() does not see (IMU only, GNSS dropped); nullopt if H is singular.
+  std::optional<Eigen::Matrix3d> latestPositionCovariance();
   void resetWindow();
   // rtk_inertial.cpp: the state of a new epoch and its motion factors (inertial when possible).
   EpochState& addState(GpsTime t, EpochState* prev, double dt, const Eigen::Vector3d& p0,
@@ -152,16 +156,16 @@ class RtkEstimator {
   GnssWindow window_;
   std::unique_ptr<InertialModel> ins_;
   DenseWindowSolver dense_;
-  bool information_fresh_ = false;
-  std::optional<GpsTime> far_since_;
+  bool information_fresh_ = false;  ///< dense_.information() is at the window's current state
+  std::optional<GpsTime> far_since_;  ///< first epoch of the current run of far SPP fixes
   std::vector<ceres::ResidualBlockId> epoch_gnss_;  ///< GNSS residual blocks of the current epoch
-  double last_pos_sigma_m_ = 1e9;     ///< position sigma of the last epoch's solution  ///< first epoch of the current run of far SPP fixes  ///< dense_.information() is at the window's current state
+  double last_pos_sigma_m_ = 1e9;  ///< position sigma of the last epoch's solution
   gnss::CmpTracker cmp_;
   std::map<std::pair<gnss::SatId, char>, ArcState> arcs_;
   gnss::CycleSlipDetector rover_slips_, base_slips_;
   GpsTime last_base_time_{std::numeric_limits<int64_t>::min()};
-  std::map<gnss::SatId, double> last_gf_;
-  std::map<gnss::SatId, double> screen_;  // setSatelliteScreen  // rover geometry-free phase, m (CMP ionosphere)
+  std::map<gnss::SatId, double> last_gf_;  ///< rover geometry-free phase, m (CMP ionosphere)
+  std::map<gnss::SatId, double> screen_;   ///< setSatelliteScreen
 };
 
 }  // namespace canyon::estimator

@@ -156,39 +156,63 @@ class WindowFixer {
 
 }  // namespace
 
+// Sigma E = H^-1 E for the window's information matrix H, in tangent coordinates (an attitude
+// block of an inertial state has 3 tangent coordinates for its 4 ambient ones). The dense
+// solver's last linearization is that matrix; after ceres::Solve it is built here. The block
+// Cholesky of the solver's layout (one dense block otherwise) factors it; an H that is not
+// positive definite (a direction without information) goes to the pivoted LDLT.
+class RtkEstimator::WindowCovariance {
+ public:
+  explicit WindowCovariance(RtkEstimator& e) {
+    if (!e.information_fresh_) {
+      for (double* b : e.window_.variableBlocks()) own_.add(e.window_.problem(), b);
+      H_own_ = informationMatrix(e.window_.problem(), e.window_.variableBlocks());
+    }
+    layout_ = e.information_fresh_ ? &e.dense_.layout() : &own_;
+    const Eigen::MatrixXd& H = e.information_fresh_ ? e.dense_.information() : H_own_;
+    if (chol_.compute(H, e.information_fresh_ ? e.dense_.groupStarts() : std::vector<int>{0})) {
+      ok_ = true;
+    } else {
+      ldlt_.emplace(H);
+      ok_ = ldlt_->info() == Eigen::Success;
+    }
+  }
+  bool ok() const { return ok_; }
+  const BlockLayout& layout() const { return *layout_; }
+  int offset(const double* b) const { return layout_->find(b)->offset; }
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& E) const { return ldlt_ ? Eigen::MatrixXd(ldlt_->solve(E)) : chol_.solve(E); }
+
+ private:
+  BlockLayout own_;
+  Eigen::MatrixXd H_own_;
+  const BlockLayout* layout_ = nullptr;
+  BlockCholesky chol_;
+  std::optional<Eigen::LDLT<Eigen::MatrixXd>> ldlt_;
+  bool ok_ = false;
+};
+
+std::optional<Eigen::Matrix3d> RtkEstimator::latestPositionCovariance() {
+  const WindowCovariance cov(*this);
+  if (!cov.ok()) return std::nullopt;
+  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(cov.layout().tangentSize(), 3);
+  E.middleRows(cov.offset(window_.latest()->p), 3).setIdentity();
+  return Eigen::Matrix3d(E.transpose() * cov.solve(E));
+}
+
 void RtkEstimator::resolve(RtkEpochResult& out, const std::vector<PhaseGroupRef>& groups) {
-  // Covariance of the window: H^-1 over every variable block, in tangent coordinates (an
-  // attitude block of an inertial state has 3 tangent coordinates for its 4 ambient ones).
-  // The dense solver's last linearization is that matrix; after ceres::Solve it is built here.
-  const std::vector<double*> blocks = window_.variableBlocks();
-  BlockLayout own;
-  Eigen::MatrixXd H_own;
-  if (!information_fresh_) {
-    for (double* b : blocks) own.add(window_.problem(), b);
-    H_own = informationMatrix(window_.problem(), blocks);
-  }
-  const BlockLayout& layout = information_fresh_ ? dense_.layout() : own;
-  const Eigen::MatrixXd& H = information_fresh_ ? dense_.information() : H_own;
-  const int n = layout.tangentSize();
-  auto offset = [&layout](const double* b) { return layout.find(b)->offset; };
-  // Sigma E = H^-1 E by the block Cholesky of the solver's layout (one dense block otherwise);
-  // an H that is not positive definite (a direction without information) goes to the pivoted LDLT.
-  BlockCholesky chol;
-  std::optional<Eigen::LDLT<Eigen::MatrixXd>> ldlt;
-  if (!chol.compute(H, information_fresh_ ? dense_.groupStarts() : std::vector<int>{0})) {
-    ldlt.emplace(H);
-    if (ldlt->info() != Eigen::Success) return;
-  }
+  const WindowCovariance cov(*this);
+  if (!cov.ok()) return;
+  const int n = cov.layout().tangentSize();
   EpochState& s = *window_.latest();
-  const int ip = offset(s.p);
+  const int ip = cov.offset(s.p);
 
   std::vector<Dd> dds;
   for (const auto& g : groups) {
     if (!g.factor || !g.fixable) continue;
-    for (std::size_t k = 1; k < g.ambs.size(); ++k) dds.push_back({offset(g.ambs[k]->value), offset(g.ambs[0]->value), &g, k});
+    for (std::size_t k = 1; k < g.ambs.size(); ++k)
+      dds.push_back({cov.offset(g.ambs[k]->value), cov.offset(g.ambs[0]->value), &g, k});
   }
   const int m = static_cast<int>(dds.size());
-  if (m < opt_.min_fixed) return;
   // Columns of Sigma needed: position and the DD combinations. Sigma E = H^-1 E.
   Eigen::MatrixXd E = Eigen::MatrixXd::Zero(n, 3 + m);
   for (int j = 0; j < 3; ++j) E(ip + j, j) = 1.0;
@@ -196,13 +220,14 @@ void RtkEstimator::resolve(RtkEpochResult& out, const std::vector<PhaseGroupRef>
     E(dds[static_cast<std::size_t>(j)].i, 3 + j) = 1.0;
     E(dds[static_cast<std::size_t>(j)].ref, 3 + j) = -1.0;
   }
-  const Eigen::MatrixXd C = E.transpose() * (ldlt ? Eigen::MatrixXd(ldlt->solve(E)) : chol.solve(E));  // covariance of [p, a]
+  const Eigen::MatrixXd C = E.transpose() * cov.solve(E);  // covariance of [p, a]
+  out.pos_cov = C.topLeftCorner(3, 3);  // the float solution's, also where nothing can be fixed
+  if (m < opt_.min_fixed) return;
   Eigen::VectorXd a(m);
   for (int j = 0; j < m; ++j) {
     const Dd& d = dds[static_cast<std::size_t>(j)];
     a(j) = d.g->ambs[d.k]->value[0] - d.g->ambs[0]->value[0];
   }
-  out.pos_cov = C.topLeftCorner(3, 3);
 
   const WindowFixer fixer(dds, a, C, opt_);
   std::vector<int> allowed(static_cast<std::size_t>(m));

@@ -149,6 +149,7 @@ void RtkEstimator::finishInertial(RtkEpochResult& out, EpochState& s) {
     out.valid = true;
     out.quality = 7;
     out.pos = antenna(s);
+    if (const auto c = latestPositionCovariance()) out.pos_cov = *c;  // grows with the outage
   }
   out.pos -= ins_->leverArmEcef(s);  // report the body origin
   out.vel = Eigen::Map<const Eigen::Vector3d>(s.v);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -270,6 +271,29 @@ TEST(Cli, RtkInsBridgesTheTunnelAndFixesAgain) {
   EXPECT_LT(err_end, 1.0);
   EXPECT_GE(first_fix_after, 39.5);
   EXPECT_LT(first_fix_after, 50.0);
+  // The IMU-only epochs report the window's covariance: it grows through the tunnel and covers
+  // the error at its end (it was zero, claiming certainty where there is least).
+  std::ifstream pos(dir / "ri.pos");
+  double sod0 = -1.0, sigma_start = -1.0, sigma_end = -1.0;
+  while (std::getline(pos, line)) {
+    if (line.empty() || line[0] == '%') continue;
+    std::stringstream ss(line);
+    std::string date, hms;
+    double lat, lon, h, sdn, sde, sdu;
+    int q, ns;
+    ss >> date >> hms >> lat >> lon >> h >> q >> ns >> sdn >> sde >> sdu;
+    ASSERT_FALSE(ss.fail()) << line;
+    const double sod = std::stod(hms.substr(0, 2)) * 3600 + std::stod(hms.substr(3, 2)) * 60 + std::stod(hms.substr(6));
+    if (sod0 < 0) sod0 = sod;
+    const double rel = sod - sod0, sigma = std::sqrt(sdn * sdn + sde * sde + sdu * sdu);
+    if (rel > 31.0 && rel < 39.5 && q == 7) {
+      if (sigma_start < 0) sigma_start = sigma;
+      sigma_end = sigma;
+    }
+  }
+  EXPECT_GT(sigma_start, 0.0);
+  EXPECT_GT(sigma_end, 3.0 * sigma_start);
+  EXPECT_LT(err_end, 3.0 * sigma_end) << "sigma " << sigma_end;
   fs::remove_all(dir);
 }
 
