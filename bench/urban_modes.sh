@@ -42,6 +42,8 @@ for s in $seeds; do
 done
 # The mean of per-seed wrong-fix rates weighs a seed with two fixes like one with two hundred;
 # the pooled row counts wrong fixes over all fixed epochs (every seed has the same epoch count).
-awk -F'|' '{for (i = 3; i <= 8; ++i) m[i] += $i; rw += $3 * $4; iw += $6 * $7; n++}
-  END {printf "| mean |"; for (i = 3; i <= 8; ++i) printf " %.2f |", m[i] / n; print "";
+# A seed without fixes has no wrong-fix rate ("-"): the mean of that column skips it.
+awk -F'|' '{for (i = 3; i <= 8; ++i) if ($i !~ /^ *- *$/) { m[i] += $i; c[i]++ }
+            rw += $3 * $4; iw += $6 * $7}
+  END {printf "| mean |"; for (i = 3; i <= 8; ++i) printf(c[i] ? " %.2f |" : " - |", c[i] ? m[i] / c[i] : 0); print "";
        printf "| pooled | | %.2f | | | %.2f | |\n", (m[3] > 0 ? rw / m[3] : 0), (m[6] > 0 ? iw / m[6] : 0)}' "$out/rows"
