@@ -127,6 +127,10 @@ class InsWindowRun {
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
     so.max_num_iterations = 10;
+    // Ceres' parameter test is relative to |x|, and ECEF positions make |x| 6e6 m: its default
+    // would call any step under 6 cm (or 3 deg of attitude) converged. It stopped the first solve
+    // 3 deg off in yaw and took 20 s to recover; the function tolerance decides here instead.
+    so.parameter_tolerance = 1e-30;
     ceres::Solver::Summary sum;
     ceres::Solve(so, &window_.problem(), &sum);
     window_.marginalizeOld();
@@ -174,11 +178,11 @@ TEST(RtkInsWindow, ConvergesToTruthAndBridgesAnOutage) {
   std::printf("converged: max 3D error %.4f m, attitude %.3f deg; outage end %.3f m; recovered max %.4f m\n",
               max_err_converged, max_att_converged, err_outage_end, err_recovered);
   // Yaw is observable only through the horizontal accelerations (about 1 m/s^2 here): from 5 deg
-  // it takes about 20 s (see docs/rtk_ins.md); the figures below are asserted after that.
-  EXPECT_LT(max_err_converged, 0.03);
-  EXPECT_LT(max_att_converged, 2.0);
-  EXPECT_LT(err_outage_end, 0.5);  // 10 s on the IMU alone
-  EXPECT_LT(err_recovered, 0.03);
+  // it takes about 5 s; the figures below are asserted from 20 s on.
+  EXPECT_LT(max_err_converged, 0.01);
+  EXPECT_LT(max_att_converged, 1.0);
+  EXPECT_LT(err_outage_end, 0.45);  // 10 s on the IMU alone
+  EXPECT_LT(err_recovered, 0.01);
   std::printf("gyro bias error %.2e rad/s\n", (run.gyroBias() - sim.bias.gyro).norm());
   EXPECT_LT((run.gyroBias() - sim.bias.gyro).norm(), 1e-3);
 }
