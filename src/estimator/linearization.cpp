@@ -161,7 +161,8 @@ double addTerms(const std::vector<ResidualTerm>& terms, const BlockLayout& layou
     else
       G.noalias() = Jt.transpose() * Jt;
     gt.noalias() = sw * (Jt.transpose() * res);
-    // Lower triangle only (runs are in layout order); the upper one is copied once at the end.
+    // Lower triangle only (runs are in layout order); accumulate() copies it to the upper one
+    // once at the end, updateLinearization() (mirror) block by block.
     for (std::size_t a = 0; a < runs.size(); ++a) {
       const Run& ra = runs[a];
       if (sign > 0.0)
@@ -200,7 +201,6 @@ double updateLinearization(const std::vector<ResidualTerm>& terms, const BlockLa
                            Eigen::MatrixXd& H, Eigen::VectorXd& g) {
   return addTerms(terms, layout, sign, true, H, g);
 }
-
 
 double evaluateCost(const std::vector<ResidualTerm>& terms) {
   std::vector<double> r;
