@@ -127,9 +127,10 @@ class InsWindowRun {
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
     so.max_num_iterations = 10;
-    // Ceres' parameter test is relative to |x|, and ECEF positions make |x| 6e6 m: its default
-    // would call any step under 6 cm (or 3 deg of attitude) converged. It stopped the first solve
-    // 3 deg off in yaw and took 20 s to recover; the function tolerance decides here instead.
+    // Ceres' parameter test is relative to |x|, and ECEF positions make |x| 6e6 m per state: its
+    // default calls any step under 6 cm per state (several degrees of attitude) converged. It
+    // stopped the first solve 3 deg off in yaw, which took 20 s to recover; the function
+    // tolerance decides here instead.
     so.parameter_tolerance = 1e-30;
     ceres::Solver::Summary sum;
     ceres::Solve(so, &window_.problem(), &sum);
