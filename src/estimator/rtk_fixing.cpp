@@ -165,8 +165,9 @@ class RtkEstimator::WindowCovariance {
  public:
   explicit WindowCovariance(RtkEstimator& e) {
     if (!e.information_fresh_) {
-      for (double* b : e.window_.variableBlocks()) own_.add(e.window_.problem(), b);
-      H_own_ = informationMatrix(e.window_.problem(), e.window_.variableBlocks());
+      const std::vector<double*> blocks = e.window_.variableBlocks();
+      for (double* b : blocks) own_.add(e.window_.problem(), b);
+      H_own_ = informationMatrix(e.window_.problem(), blocks);
     }
     layout_ = e.information_fresh_ ? &e.dense_.layout() : &own_;
     const Eigen::MatrixXd& H = e.information_fresh_ ? e.dense_.information() : H_own_;
