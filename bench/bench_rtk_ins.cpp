@@ -1,17 +1,19 @@
 // Real-time factor of --mode rtk and --mode rtk-ins (issue 5: >= 20x for rtk-ins at 200 Hz IMU,
 // 10 Hz GNSS), one core.
 //
-//   bench_rtk_ins [DIR] [--duration S] [--keep]
+//   bench_rtk_ins [DIR] [--duration S] [--keep] [--set KEY=VALUE ...]
 //
 // Without DIR the built-in urban-canyon scenario is simulated (seed 1, S seconds, default 60;
 // camera at 0.1 Hz so that few images are rendered) into a temporary folder. The inputs are
 // loaded once (not timed); each mode then runs the pipeline (pipeline::runRtk / runRtkIns) into a
-// null SolutionWriter. Prints data seconds, wall seconds and data/wall for each mode.
+// null SolutionWriter. Prints data seconds, wall seconds and data/wall for each mode. --set
+// overrides a setting in both modes, as `canyon solve --set` does (to time one option's cost).
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "common/diagnostics.h"
 #include "config/registry.h"
@@ -33,10 +35,12 @@ class NullWriter : public SolutionWriter {
   std::size_t n = 0;
 };
 
-pipeline::SolveConfig configFor(const std::string& dir, const std::string& mode, config::Registry& reg) {
+pipeline::SolveConfig configFor(const std::string& dir, const std::string& mode, const std::vector<std::string>& sets,
+                                config::Registry& reg) {
   pipeline::SolveConfig cfg;
   cfg.bind(reg);
   for (const auto& kv : pipeline::presetAssignments(cfg.preset)) reg.setAssignment(kv);
+  for (const auto& kv : sets) reg.setAssignment(kv);
   reg.set("mode", mode);
   cfg.input.dataset = dir;
   cfg.applyDataset();
@@ -48,18 +52,18 @@ double seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   std::string dir;
   double duration = 60.0;
   bool keep = false;
+  std::vector<std::string> sets;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--duration" && i + 1 < argc) duration = std::atof(argv[++i]);
     else if (a == "--keep") keep = true;
+    else if (a == "--set" && i + 1 < argc) sets.emplace_back(argv[++i]);
     else if (a == "-h" || a == "--help") {
-      std::printf("usage: bench_rtk_ins [DIR] [--duration S] [--keep]\n");
+      std::printf("usage: bench_rtk_ins [DIR] [--duration S] [--keep] [--set KEY=VALUE ...]\n");
       return 0;
     } else dir = a;
   }
@@ -78,7 +82,7 @@ int main(int argc, char** argv) {
 
   for (const std::string mode : {"rtk", "rtk-ins"}) {
     config::Registry reg;
-    const pipeline::SolveConfig cfg = configFor(dir, mode, reg);
+    const pipeline::SolveConfig cfg = configFor(dir, mode, sets, reg);
     Diagnostics diag(false);
     const pipeline::GnssInputs in = pipeline::loadGnssInputs(cfg, diag);
     std::optional<pipeline::InsInputs> ins;
@@ -95,4 +99,15 @@ int main(int argc, char** argv) {
   }
   if (simulated && !keep) std::filesystem::remove_all(dir);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {  // a bad --set, an unreadable DIR
+    std::fprintf(stderr, "bench_rtk_ins: %s\n", e.what());
+    return 2;
+  }
 }
