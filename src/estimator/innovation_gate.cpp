@@ -34,4 +34,30 @@ std::set<gnss::SatId> codeInnovationOutliers(const gnss::SdEpoch& sd, const Eige
   return out;
 }
 
+std::set<gnss::SatId> dopplerInnovationOutliers(const gnss::SdEpoch& sd, const Eigen::Vector3d& p_pred,
+                                                const Eigen::Vector3d& v_pred,
+                                                const std::function<double(const gnss::SignalSd&)>& sigma_mps,
+                                                double sigma_pred_mps, double gate_sigma) {
+  std::vector<const gnss::SignalSd*> sigs;  // one signal per satellite
+  std::set<gnss::SatId> seen;
+  for (const gnss::SignalSd& x : sd.signals)
+    if (std::isfinite(x.rover_doppler_hz) && x.rover_doppler_hz != 0.0 && seen.insert(x.sat).second) sigs.push_back(&x);
+  std::set<gnss::SatId> out;
+  if (sigs.size() < 4) return out;
+  std::vector<double> e;
+  for (const gnss::SignalSd* x : sigs) {
+    const Eigen::Vector3d u = (x->sat_pos_rover - p_pred).normalized();
+    e.push_back(-x->rover_doppler_hz * x->wavelength_m - u.dot(x->sat_vel - v_pred) + x->sat_clock_drift_mps);
+  }
+  std::vector<double> sorted = e;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+  const double c = sorted[sorted.size() / 2];
+  std::vector<gnss::SatId> bad;
+  for (std::size_t i = 0; i < sigs.size(); ++i)
+    if (std::abs(e[i] - c) > gate_sigma * std::hypot(sigma_mps(*sigs[i]), sigma_pred_mps)) bad.push_back(sigs[i]->sat);
+  if (2 * bad.size() > sigs.size()) return out;
+  out.insert(bad.begin(), bad.end());
+  return out;
+}
+
 }  // namespace canyon::estimator

@@ -24,4 +24,18 @@ std::set<gnss::SatId> codeInnovationOutliers(const gnss::SdEpoch& sd, const Eige
                                              const std::function<double(const gnss::SignalSd&)>& sigma_sd_m,
                                              double sigma_pred_m, double gate_sigma);
 
+/// Doppler gate against a predicted antenna velocity v_pred (ECEF, m/s; rtk-ins: the IMU
+/// prediction, lever-arm rate included). The range-rate innovation of satellite i,
+///     e_i = -lambda D_i - u_i^T (v_s,i - v_pred) + c ddt_s,i        (m/s)
+/// carries the receiver clock drift, common to every satellite of the receiver. With
+/// c = median_i e_i, a satellite fails if |e_i - c| > gate * hypot(sigma_i, sigma_pred) (its first
+/// band with a Doppler). A reflected path whose length changes as the vehicle moves, NLOS off a
+/// wall the vehicle is not driving along, adds d(excess)/dt = 2 (v.n)(n.u) to its range rate: a
+/// metre per second at 10 m/s, where the IMU predicts the velocity to centimetres per second.
+/// Fewer than four satellites, or more than half of them failing, give no outliers.
+std::set<gnss::SatId> dopplerInnovationOutliers(const gnss::SdEpoch& sd, const Eigen::Vector3d& p_pred,
+                                                const Eigen::Vector3d& v_pred,
+                                                const std::function<double(const gnss::SignalSd&)>& sigma_mps,
+                                                double sigma_pred_mps, double gate_sigma);
+
 }  // namespace canyon::estimator

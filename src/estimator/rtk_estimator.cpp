@@ -150,8 +150,8 @@ double RtkEstimator::solve(int max_iterations, bool reuse_linearization) {
   return sum.final_cost;
 }
 
-void RtkEstimator::addDoppler(const gnss::SdEpoch& sd, EpochState& s) {
-  std::set<SatId> seen;
+void RtkEstimator::addDoppler(const gnss::SdEpoch& sd, EpochState& s, const std::set<SatId>& skip) {
+  std::set<SatId> seen = skip;
   const Eigen::Vector3d p = antenna(s);
   for (const SignalSd& x : sd.signals) {
     if (!std::isfinite(x.rover_doppler_hz) || x.rover_doppler_hz == 0.0 || seen.count(x.sat)) continue;
@@ -214,7 +214,6 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
   updateArcs(sd, dt);
 
   EpochState& s = addState(ts, prev, dt, p0, predicted, apriori_vel);
-  addDoppler(sd, s);
 
   // rtk-ins: satellites whose code disagrees with the IMU prediction sit out this epoch (code and
   // phase: an NLOS path delays both). The prediction's sigma is the last epoch's position sigma,
@@ -228,6 +227,18 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
         opt_.innovation_gate_sigma);
     out.rejected += static_cast<int>(gated.size());
   }
+  // rtk-ins: satellites whose range rate disagrees with the IMU-predicted velocity sit out too.
+  // That is a reflection whose path length changes as the vehicle moves (innovation_gate.h);
+  // its code, phase and Doppler all carry the NLOS path.
+  std::set<SatId> doppler_gated;
+  if (predicted && opt_.doppler_gate_sigma > 0.0) {
+    doppler_gated = dopplerInnovationOutliers(
+        sd, p0, antennaVelocity(*predicted),
+        [&](const SignalSd& x) { return opt_.sigma_doppler_mps / std::max(std::sin(x.el), 0.1); },
+        opt_.doppler_gate_floor_mps, opt_.doppler_gate_sigma);
+    for (SatId sat : doppler_gated) out.rejected += gated.insert(sat).second ? 1 : 0;
+  }
+  addDoppler(sd, s, doppler_gated);
   // Groups by system and band; the reference is the highest satellite.
   std::map<std::pair<int, char>, std::vector<const SignalSd*>> by_group;
   auto screen = [&](SatId sat) {

@@ -46,6 +46,14 @@ struct RtkOptions {
   /// in a canyon is metres; with a 1 m floor a window off by 10-20 m rejected the satellites that
   /// would have pulled it back (20 canyon seeds, rtk-ins: 8.71 m with 1 m, 7.56 m with 5 m).
   double innovation_gate_floor_m = 5.0;
+  /// rtk-ins: satellites whose Doppler disagrees with the IMU-predicted velocity by this many
+  /// sigma sit out the epoch (Doppler, code and phase: a moving reflection), 0 off. Forty canyon
+  /// seeds, rtk-ins mean 3D RMS: 7.33 m off; 8.21 / 7.86 / 6.87 / 7.73 / 8.20 m at 2 / 2.5 / 3 /
+  /// 4 / 6 (docs/rtk_ins.md, "Session 10"); 3 held on forty fresh seeds (7.38 -> 6.53 m).
+  double doppler_gate_sigma = 3.0;
+  /// Sigma of the predicted velocity in that gate, m/s. A heading a few degrees off at 5 m/s
+  /// moves the predicted range rates by decimetres per second (0.1: 8.84 m on the forty seeds).
+  double doppler_gate_floor_mps = 0.2;
   int max_outlier_rounds = 4;
   double ratio_threshold = 3.0;      ///< LAMBDA ratio test
   double min_success_rate = 0.99;    ///< bootstrapped success rate of the fixed subset
@@ -128,7 +136,7 @@ class RtkEstimator {
   void updateArcs(const gnss::SdEpoch& sd, double dt);
   /// Solves the window; reuse_linearization: only the outlier rounds changed it since the last solve.
   double solve(int max_iterations, bool reuse_linearization = false);
-  void addDoppler(const gnss::SdEpoch& sd, EpochState& s);
+  void addDoppler(const gnss::SdEpoch& sd, EpochState& s, const std::set<gnss::SatId>& skip);
   void resolve(RtkEpochResult& out, const std::vector<PhaseGroupRef>& groups);
   class WindowCovariance;  ///< H^-1 columns of the window (rtk_fixing.cpp)
   /// Covariance of the latest state's position from the window's information matrix, for the
@@ -144,6 +152,7 @@ class RtkEstimator {
   void addNonHolonomic(EpochState& s);  ///< rtk-ins, ins.nhc: the vehicle's no-side-slip factor on s
   std::optional<EpochState> predictState(const EpochState& prev, GpsTime t) const;
   Eigen::Vector3d antenna(const EpochState& s) const;
+  Eigen::Vector3d antennaVelocity(const EpochState& s) const;  ///< v + R (w x l) for rtk-ins
   /// The blocks and the factor of a GNSS factor on the antenna position (or velocity) of s.
   std::vector<double*> antennaBlocks(EpochState& s, double* x) const;
   ceres::CostFunction* atAntenna(ceres::CostFunction* f, const EpochState& s, bool velocity) const;

@@ -44,6 +44,13 @@ Eigen::Vector3d RtkEstimator::antenna(const EpochState& s) const {
   return s.inertial ? ins_->antennaPosition(s) : Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(s.p));
 }
 
+Eigen::Vector3d RtkEstimator::antennaVelocity(const EpochState& s) const {
+  const Eigen::Vector3d v = Eigen::Map<const Eigen::Vector3d>(s.v);
+  if (!s.inertial) return v;
+  const Eigen::Quaterniond q(s.q[3], s.q[0], s.q[1], s.q[2]);
+  return v + ins_->R_e_w() * (q.normalized() * ins_->gyroRate(s).cross(ins_->options().lever_arm_b));
+}
+
 std::vector<double*> RtkEstimator::antennaBlocks(EpochState& s, double* x) const {
   if (!s.inertial) return {x};
   return {x, s.q};

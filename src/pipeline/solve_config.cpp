@@ -78,6 +78,8 @@ void SolveConfig::bind(config::Registry& r) {
   r.add("rtk.max_age_s", rtk.max_age_s, "s", "oldest usable base epoch");
   r.add("rtk.outlier_sigma", rtk.outlier_sigma, "", "reject DD residuals beyond this many sigma");
   r.add("rtk.innovation_gate_sigma", rtk.innovation_gate_sigma, "", "rtk-ins: drop satellites whose code disagrees with the IMU prediction by this many sigma (0 off)");
+  r.add("rtk.doppler_gate_sigma", rtk.doppler_gate_sigma, "", "rtk-ins: drop satellites whose Doppler disagrees with the IMU-predicted velocity by this many sigma (0 off)");
+  r.add("rtk.doppler_gate_floor_mps", rtk.doppler_gate_floor_mps, "m/s", "sigma of the predicted velocity in the Doppler gate");
   r.add("rtk.innovation_gate_floor_m", rtk.innovation_gate_floor_m, "m", "least prediction sigma in the innovation gate");
   r.add("rtk.max_outlier_rounds", rtk.max_outlier_rounds, "", "DD observations rejected per epoch at most (one per re-solve)");
   r.add("rtk.ratio_threshold", rtk.ratio_threshold, "", "ambiguity ratio test threshold");
