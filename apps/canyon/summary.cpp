@@ -56,7 +56,8 @@ void writeEventsCsv(const std::string& path, const pipeline::RunStats& st) {
   std::ofstream f(path);
   if (!f) throw std::runtime_error("cannot write events " + path);
   f << "# canyon solve: estimator events; GPS week, seconds of week, event\n";
-  for (const auto& e : st.events) f << fmt::format("{},{:.3f},{}\n", e.time.week(), e.time.tow(), e.what);
+  for (const auto& e : st.events)
+    f << fmt::format("{},{:.3f},{}{}{}\n", e.time.week(), e.time.tow(), e.what, e.detail.empty() ? "" : " ", e.detail);
 }
 
 }  // namespace canyon::app

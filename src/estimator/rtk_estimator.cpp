@@ -237,6 +237,7 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
         [&](const SignalSd& x) { return opt_.sigma_doppler_mps / std::max(std::sin(x.el), 0.1); },
         opt_.doppler_gate_floor_mps, opt_.doppler_gate_sigma);
     for (SatId sat : doppler_gated) out.rejected += gated.insert(sat).second ? 1 : 0;
+    out.doppler_gated.assign(doppler_gated.begin(), doppler_gated.end());
   }
   addDoppler(sd, s, doppler_gated);
   // Groups by system and band; the reference is the highest satellite.

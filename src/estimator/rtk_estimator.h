@@ -88,6 +88,7 @@ struct RtkEpochResult {
   int num_sats = 0;
   double age_s = 0.0;
   int rejected = 0;  ///< DD observations rejected as outliers
+  std::vector<gnss::SatId> doppler_gated;  ///< rtk-ins: satellites the Doppler gate took out
   bool restarted = false;  ///< the window restarted at this epoch (gap, divergence, far from SPP)
   bool has_attitude = false;  ///< inertial states
   Eigen::Quaterniond q_w_b = Eigen::Quaterniond::Identity();  ///< body -> ENU at the inertial origin

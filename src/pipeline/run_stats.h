@@ -9,10 +9,12 @@
 
 namespace canyon::pipeline {
 
-/// A decision of the estimator at one epoch: a window restart, an epoch's GNSS dropped.
+/// A decision of the estimator at one epoch: a window restart, an epoch's GNSS dropped, a
+/// satellite taken out by the Doppler gate (detail: the satellite).
 struct EstimatorEvent {
   GpsTime time;
-  std::string what;
+  std::string what;    ///< the kind, counted by --summary
+  std::string detail;  ///< empty, or what it applies to
 };
 
 struct RunStats {
@@ -29,7 +31,7 @@ struct RunStats {
   /// Records the epoch's restart or note, if it has one.
   void noteEvent(GpsTime t, bool restarted, const std::string& note) {
     window_restarts += restarted ? 1 : 0;
-    if (restarted || !note.empty()) events.push_back({t, note.empty() ? "window reset" : note});
+    if (restarted || !note.empty()) events.push_back({t, note.empty() ? "window reset" : note, {}});
   }
 
   double fixRate() const {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <sstream>
 #include <string>
 #include <optional>
@@ -294,6 +295,56 @@ TEST(Cli, RtkInsBridgesTheTunnelAndFixesAgain) {
   EXPECT_GT(sigma_start, 0.0);
   EXPECT_GT(sigma_end, 3.0 * sigma_start);
   EXPECT_LT(err_end, 3.0 * sigma_end) << "sigma " << sigma_end;
+  fs::remove_all(dir);
+}
+
+// The rtk-ins Doppler gate takes out reflections whose path length changes as the car moves. In
+// the simulated canyon its --events satellites, checked against the simulator's own labels
+// (gnss/sky.csv: LOS / NLOS per satellite and epoch), must be NLOS nearly always; the urban
+// canyon's first 40 s hold a street and a corner where several such reflections are tracked.
+TEST(Cli, DopplerGateTakesOutNlosSatellites) {
+  const fs::path dir = tmpDir() / "dgate";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "u.yaml") << "base: urban-canyon\ncamera:\n  rate_hz: 0.1\n";
+  ASSERT_EQ(run("simulate --scenario " + (dir / "u.yaml").string() + " --duration 40 --seed 1 --out " +
+                (dir / "d").string()).rc, 0);
+  const CliRun r = run("solve --mode rtk-ins --dataset " + (dir / "d").string() + " --out " + (dir / "ri.pos").string() +
+                       " --events " + (dir / "e.csv").string() + " --summary " + (dir / "s.json").string());
+  ASSERT_EQ(r.rc, 0) << r.out;
+  // sky.csv: timestamp [ns],sat,elevation_deg,azimuth_deg,state,... -> state by (0.1 s tick, sat)
+  std::map<std::pair<int64_t, std::string>, std::string> state;
+  std::ifstream sky(dir / "d/gnss/sky.csv");
+  std::string line;
+  std::getline(sky, line);
+  while (std::getline(sky, line)) {
+    std::stringstream ss(line);
+    std::string c[5];
+    for (auto& x : c) std::getline(ss, x, ',');
+    state[{std::llround(std::stod(c[0]) * 1e-8), c[1]}] = c[4];
+  }
+  ASSERT_GT(state.size(), 1000u);
+  std::ifstream ev(dir / "e.csv");
+  int nlos = 0, other = 0;
+  std::getline(ev, line);
+  while (std::getline(ev, line)) {
+    std::stringstream ss(line);
+    std::string week, tow, what;
+    std::getline(ss, week, ',');
+    std::getline(ss, tow, ',');
+    std::getline(ss, what);
+    if (what.rfind("Doppler gate ", 0) != 0) continue;
+    // GPS time in ns is the simulator's timestamp (weeks of 604800 s since 1980-01-06).
+    const double ns = (std::stod(week) * 604800.0 + std::stod(tow)) * 1e9;
+    const auto it = state.find({std::llround(ns * 1e-8), what.substr(13)});
+    (it != state.end() && it->second == "NLOS" ? nlos : other) += 1;
+  }
+  EXPECT_GT(nlos, 30);
+  EXPECT_GT(nlos, 9 * other) << nlos << " NLOS, " << other << " not";
+  std::ifstream js(dir / "s.json");
+  std::stringstream j;
+  j << js.rdbuf();
+  EXPECT_NE(j.str().find("\"Doppler gate\": " + std::to_string(nlos + other)), std::string::npos) << j.str();
   fs::remove_all(dir);
 }
 
