@@ -31,7 +31,8 @@ std::set<gnss::SatId> codeInnovationOutliers(const gnss::SdEpoch& sd, const Eige
 /// c = median_i e_i, a satellite fails if |e_i - c| > gate * hypot(sigma_i, sigma_pred) (its first
 /// band with a Doppler). A reflected path whose length changes as the vehicle moves, NLOS off a
 /// wall the vehicle is not driving along, adds d(excess)/dt = 2 (v.n)(n.u) to its range rate: a
-/// metre per second at 10 m/s, where the IMU predicts the velocity to centimetres per second.
+/// metre per second at 10 m/s, while 0.1 s of IMU adds only millimetres per second (bias x dt) to
+/// the velocity error of the last state.
 /// Fewer than four satellites, or more than half of them failing, give no outliers.
 std::set<gnss::SatId> dopplerInnovationOutliers(const gnss::SdEpoch& sd, const Eigen::Vector3d& p_pred,
                                                 const Eigen::Vector3d& v_pred,
