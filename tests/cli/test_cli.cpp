@@ -54,6 +54,17 @@ std::optional<fs::path> geonet() {
   return *d / "gnss/rtklib_geonet_0759_3040_2005";
 }
 
+// A fresh folder tmpDir() / name with the dataset d/ simulated from a scenario YAML text; rc is
+// simulate's exit status.
+fs::path simulateInto(const std::string& name, const std::string& yaml, const std::string& args, int* rc) {
+  const fs::path dir = tmpDir() / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "scenario.yaml") << yaml;
+  *rc = run("simulate --scenario " + (dir / "scenario.yaml").string() + " " + args + " --out " + (dir / "d").string()).rc;
+  return dir;
+}
+
 }  // namespace
 
 TEST(Cli, UsageErrorsExit2) {
@@ -213,12 +224,9 @@ TEST(Cli, SimulateWritesADatasetFolder) {
 // decision amplifies the last bit of a sum, so any order taken from heap addresses (which differ
 // from run to run) shows up here.
 TEST(Cli, SolveIsRepeatableAcrossProcesses) {
-  const fs::path dir = tmpDir() / "repeatable";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  std::ofstream(dir / "uc.yaml") << "base: urban-canyon\ncamera:\n  rate_hz: 0.1\n";
-  const CliRun sim = run("simulate --scenario " + (dir / "uc.yaml").string() + " --duration 25 --out " + (dir / "d").string());
-  ASSERT_EQ(sim.rc, 0) << sim.out;
+  int rc = -1;
+  const fs::path dir = simulateInto("repeatable", "base: urban-canyon\ncamera:\n  rate_hz: 0.1\n", "--duration 25", &rc);
+  ASSERT_EQ(rc, 0);
   for (const char* mode : {"rtk", "rtk-ins"}) {
     std::string bytes[2];
     for (int i = 0; i < 2; ++i) {
@@ -238,11 +246,10 @@ TEST(Cli, SolveIsRepeatableAcrossProcesses) {
 // on a low-rise road, consumer MEMS IMU. rtk-ins carries the position through the tunnel on the
 // IMU alone to within 1 m and is fixed again within 10 s of the satellites' return.
 TEST(Cli, RtkInsBridgesTheTunnelAndFixesAgain) {
-  const fs::path dir = tmpDir() / "tunnel";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  std::ofstream(dir / "t.yaml") << "base: tunnel\ncamera:\n  rate_hz: 0.1\ncity:\n  height_min_m: 3\n  height_max_m: 6\n";
-  ASSERT_EQ(run("simulate --scenario " + (dir / "t.yaml").string() + " --duration 60 --out " + (dir / "d").string()).rc, 0);
+  int rc = -1;
+  const fs::path dir = simulateInto(
+      "tunnel", "base: tunnel\ncamera:\n  rate_hz: 0.1\ncity:\n  height_min_m: 3\n  height_max_m: 6\n", "--duration 60", &rc);
+  ASSERT_EQ(rc, 0);
   ASSERT_EQ(run("solve --mode rtk-ins --dataset " + (dir / "d").string() + " --out " + (dir / "ri.pos").string()).rc, 0);
   ASSERT_EQ(run("eval --truth " + (dir / "d/truth.csv").string() + " --solution " + (dir / "ri.pos").string() +
                 " --plots " + (dir / "p").string()).rc, 0);
@@ -303,12 +310,10 @@ TEST(Cli, RtkInsBridgesTheTunnelAndFixesAgain) {
 // (gnss/sky.csv: LOS / NLOS per satellite and epoch), must be NLOS nearly always; the urban
 // canyon's first 40 s hold a street and a corner where several such reflections are tracked.
 TEST(Cli, DopplerGateTakesOutNlosSatellites) {
-  const fs::path dir = tmpDir() / "dgate";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  std::ofstream(dir / "u.yaml") << "base: urban-canyon\ncamera:\n  rate_hz: 0.1\n";
-  ASSERT_EQ(run("simulate --scenario " + (dir / "u.yaml").string() + " --duration 40 --seed 1 --out " +
-                (dir / "d").string()).rc, 0);
+  int rc = -1;
+  const fs::path dir =
+      simulateInto("dgate", "base: urban-canyon\ncamera:\n  rate_hz: 0.1\n", "--duration 40 --seed 1", &rc);
+  ASSERT_EQ(rc, 0);
   const CliRun r = run("solve --mode rtk-ins --dataset " + (dir / "d").string() + " --out " + (dir / "ri.pos").string() +
                        " --events " + (dir / "e.csv").string() + " --summary " + (dir / "s.json").string());
   ASSERT_EQ(r.rc, 0) << r.out;
