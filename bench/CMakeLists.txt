@@ -2,7 +2,11 @@
 file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 # Whole-pipeline timing mains (issues 4 and 5), plain main()s without the vision library.
 set(pipeline_bench_srcs ${CMAKE_CURRENT_SOURCE_DIR}/bench_rtk_ins.cpp ${CMAKE_CURRENT_SOURCE_DIR}/bench_simulate.cpp)
-list(REMOVE_ITEM bench_srcs ${pipeline_bench_srcs})
+list(REMOVE_ITEM bench_srcs ${pipeline_bench_srcs} ${CMAKE_CURRENT_SOURCE_DIR}/cn0_deficit_real.cpp)
+# A diagnostic main on the real Hong Kong data (docs/rtk.md, "C/N0 weighting").
+add_executable(cn0_deficit_real ${CMAKE_CURRENT_SOURCE_DIR}/cn0_deficit_real.cpp)
+target_link_libraries(cn0_deficit_real PRIVATE canyon::gnss)
+target_compile_definitions(cn0_deficit_real PRIVATE CANYON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 foreach(src ${pipeline_bench_srcs})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
