@@ -13,7 +13,7 @@ canyon_test(imu)
 # CLI contract tests drive the built executable.
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(test_cli ${cli_srcs})
-target_link_libraries(test_cli PRIVATE canyon::common GTest::gtest GTest::gtest_main)
+target_link_libraries(test_cli PRIVATE canyon::common canyon::gnss GTest::gtest GTest::gtest_main)
 target_compile_definitions(test_cli PRIVATE CANYON_EXE="$<TARGET_FILE:canyon>"
   CANYON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_cli canyon)

@@ -54,6 +54,12 @@ struct RtkOptions {
   /// Sigma of the predicted velocity in that gate, m/s. A heading a few degrees off at 5 m/s
   /// moves the predicted range rates by decimetres per second (0.1: 8.84 m on the forty seeds).
   double doppler_gate_floor_mps = 0.2;
+  /// rtk-ins: the code's C/N0 slope, dB per decade of variance, in place of stochastic.cn0_slope_db
+  /// (0: that one). 0.5 all but leaves out code more than a decibel past the tolerance: with the
+  /// IMU carrying the window, fewer satellites cost less than their NLOS delay. rtk keeps 10: there
+  /// the phase left without its code drags the float (forty canyon seeds, docs/rtk_ins.md,
+  /// "Session 11": rtk 8.51 m with 0.5 against 7.85 m; rtk-ins 4.77 m against 6.87 m).
+  double inertial_cn0_slope_db = 0.5;
   int max_outlier_rounds = 4;
   double ratio_threshold = 3.0;      ///< LAMBDA ratio test
   double min_success_rate = 0.99;    ///< bootstrapped success rate of the fixed subset
@@ -119,7 +125,8 @@ class RtkEstimator {
                          const Eigen::Vector3d& apriori, const std::optional<Eigen::Vector3d>& apriori_vel,
                          std::optional<GpsTime> state_time = std::nullopt);
 
-  /// rtk-ins: couple the window with the IMU; `samples` must outlive the estimator.
+  /// rtk-ins: couple the window with the IMU (call before the first epoch: it also sets the code's
+  /// C/N0 slope, inertial_cn0_slope_db); `samples` must outlive the estimator.
   void enableInertial(const InertialOptions& opt, const imu::ImuSamples& samples);
   /// rtk-ins: a state at t on the IMU alone (GNSS outage); invalid without an inertial state.
   RtkEpochResult processImuOnly(GpsTime t);

@@ -22,6 +22,10 @@ namespace canyon::estimator {
 
 void RtkEstimator::enableInertial(const InertialOptions& opt, const imu::ImuSamples& samples) {
   ins_ = std::make_unique<InertialModel>(opt, samples);
+  if (opt_.inertial_cn0_slope_db > 0.0) {
+    opt_.stochastic.cn0_slope_db = opt_.inertial_cn0_slope_db;
+    cmp_ = gnss::CmpTracker(opt_.stochastic);
+  }
 }
 
 void RtkEstimator::resetWindow() {

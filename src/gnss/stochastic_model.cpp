@@ -60,11 +60,12 @@ double CmpTracker::meanSquare(SatId sat, char band) const {
   return ms / static_cast<double>(w.size() - 1);
 }
 
-double CmpTracker::cn0Factor(SatId sat, char band, double el, double cn0) const {
+double CmpTracker::cn0Factor(SatId sat, char band, double el, double cn0, double tolerance_db,
+                             double slope_db) const {
   if (!opt_.cn0_weighting) return 1.0;
   const double d = cn0_.deficit(sat.sys, band, el, cn0);
-  if (!std::isfinite(d) || d <= opt_.cn0_tolerance_db) return 1.0;
-  return std::pow(10.0, (d - opt_.cn0_tolerance_db) / opt_.cn0_slope_db);
+  if (!std::isfinite(d) || d <= tolerance_db) return 1.0;
+  return std::pow(10.0, (d - tolerance_db) / slope_db);
 }
 
 double CmpTracker::cmpExtraVariance(const Arc& a) const {
@@ -79,7 +80,7 @@ double CmpTracker::cmpExtraVariance(const Arc& a) const {
 }
 
 double CmpTracker::codeVariance(SatId sat, char band, double el, double cn0) const {
-  const double base = elevationVariance(opt_.sigma0_code_m, el) * cn0Factor(sat, band, el, cn0);
+  const double base = elevationVariance(opt_.sigma0_code_m, el) * cn0Factor(sat, band, el, cn0, opt_.cn0_tolerance_db, opt_.cn0_slope_db);
   if (opt_.model == StochasticModel::Elevation) return base;
   auto it = arcs_.find({sat, band});
   if (it == arcs_.end() || !std::isfinite(it->second.indicator)) return base;  // no CMP yet: elevation model
@@ -92,7 +93,7 @@ double CmpTracker::codeVariance(SatId sat, char band, double el, double cn0) con
 }
 
 double CmpTracker::phaseVariance(SatId sat, char band, double el, double cn0) const {
-  const double k_cn0 = opt_.cn0_weights_phase ? cn0Factor(sat, band, el, cn0) : 1.0;
+  const double k_cn0 = opt_.cn0_weights_phase ? cn0Factor(sat, band, el, cn0, opt_.cn0_phase_tolerance_db, opt_.cn0_phase_slope_db) : 1.0;
   const double base = elevationVariance(opt_.sigma0_phase_m, el) * k_cn0;
   if (opt_.model == StochasticModel::Elevation || !opt_.cmp_weights_phase) return base;
   auto it = arcs_.find({sat, band});

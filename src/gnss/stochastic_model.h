@@ -46,8 +46,10 @@ struct StochasticOptions {
   // beyond the tolerance; 1 otherwise and while the template is still learning.
   bool cn0_weighting = true;
   double cn0_tolerance_db = 2.0;   ///< LOS scatter (Septentrio open sky: 90 % within +-4 dB of the fit)
-  double cn0_slope_db = 10.0;      ///< 10: variance ~ 1 / (C/N0), the thermal-noise law
-  bool cn0_weights_phase = true;   ///< the C/N0 factor also weights the phase (an NLOS path delays both)
+  double cn0_slope_db = 10.0;      ///< code: 10, variance ~ 1 / (C/N0), the thermal-noise law
+  bool cn0_weights_phase = true;   ///< a C/N0 factor also weights the phase (an NLOS path delays both)
+  double cn0_phase_tolerance_db = 2.0;  ///< the phase's own tolerance and slope (docs/rtk.md)
+  double cn0_phase_slope_db = 10.0;
   Cn0TemplateOptions cn0_template;
 };
 
@@ -83,7 +85,7 @@ class CmpTracker {
     double indicator = kNaN;
     std::deque<double> window;  // raw dCMP (trend removal) or iono-free dCMP
   };
-  double cn0Factor(SatId sat, char band, double el, double cn0) const;
+  double cn0Factor(SatId sat, char band, double el, double cn0, double tolerance_db, double slope_db) const;
   double cmpExtraVariance(const Arc& a) const;
   StochasticOptions opt_;
   std::map<std::pair<SatId, char>, Arc> arcs_;

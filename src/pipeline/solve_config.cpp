@@ -117,7 +117,10 @@ void SolveConfig::bind(config::Registry& r) {
   r.add("rtk.cn0_weighting", rtk.stochastic.cn0_weighting, "weight by the deficit below the learned LOS C/N0");
   r.add("rtk.cn0_tolerance_db", rtk.stochastic.cn0_tolerance_db, "dB", "deficits up to this weigh 1");
   r.add("rtk.cn0_slope_db", rtk.stochastic.cn0_slope_db, "dB", "variances x 10^((deficit - tolerance)/slope)");
-  r.add("rtk.cn0_weights_phase", rtk.stochastic.cn0_weights_phase, "the C/N0 factor also weights the phase");
+  r.add("rtk.cn0_weights_phase", rtk.stochastic.cn0_weights_phase, "a C/N0 factor also weights the phase");
+  r.add("rtk.inertial_cn0_slope_db", rtk.inertial_cn0_slope_db, "dB", "rtk-ins: the code's C/N0 slope in place of rtk.cn0_slope_db (0: that one)");
+  r.add("rtk.cn0_phase_tolerance_db", rtk.stochastic.cn0_phase_tolerance_db, "dB", "phase: deficits up to this weigh 1");
+  r.add("rtk.cn0_phase_slope_db", rtk.stochastic.cn0_phase_slope_db, "dB", "phase variances x 10^((deficit - tolerance)/slope)");
   r.add("rtk.cn0_rolloff_db", rtk.stochastic.cn0_template.rolloff_db, "dB", "LOS C/N0 loss from zenith to horizon");
   r.add("rtk.cn0_quantile", rtk.stochastic.cn0_template.quantile, "", "quantile of the learned zenith C/N0");
 }
@@ -155,7 +158,10 @@ void SolveConfig::validate() const {
   if (spp.max_iterations < 1) throw UsageError("spp.max_iterations must be at least 1");
   const auto& st = rtk.stochastic;
   if (!(st.cn0_slope_db > 0.0)) throw UsageError("rtk.cn0_slope_db must be positive");
+  if (!(st.cn0_phase_slope_db > 0.0)) throw UsageError("rtk.cn0_phase_slope_db must be positive");
+  if (!(rtk.inertial_cn0_slope_db >= 0.0)) throw UsageError("rtk.inertial_cn0_slope_db must not be negative");
   if (!(st.cn0_tolerance_db >= 0.0)) throw UsageError("rtk.cn0_tolerance_db must not be negative");
+  if (!(st.cn0_phase_tolerance_db >= 0.0)) throw UsageError("rtk.cn0_phase_tolerance_db must not be negative");
   if (!(st.cn0_template.quantile > 0.0 && st.cn0_template.quantile < 1.0))
     throw UsageError("rtk.cn0_quantile must be in (0, 1)");
   if (!(st.cn0_template.rolloff_db >= 0.0)) throw UsageError("rtk.cn0_rolloff_db must not be negative");

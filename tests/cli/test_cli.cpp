@@ -16,6 +16,8 @@
 #include <unistd.h>
 
 #include "common/data_paths.h"
+#include "gnss/cn0_template.h"
+#include "gnss/satellite_id.h"
 
 namespace fs = std::filesystem;
 
@@ -350,6 +352,58 @@ TEST(Cli, DopplerGateTakesOutNlosSatellites) {
   std::stringstream j;
   j << js.rdbuf();
   EXPECT_NE(j.str().find("\"Doppler gate\": " + std::to_string(nlos + other)), std::string::npos) << j.str();
+  fs::remove_all(dir);
+}
+
+// rtk-ins all but drops the code of signals more than a decibel past the C/N0 tolerance
+// (rtk.inertial_cn0_slope_db). Its premise, checked on the simulated canyon against the
+// simulator's labels: the template learned from the signals themselves (gnss/cn0_template.h)
+// puts most NLOS signals, and few LOS ones, more than 3 dB below it. Measured on seed 1's 40 s:
+// 2061 of 2581 NLOS signals (80 %) and 231 of 2130 LOS ones (11 %). The key must leave rtk alone.
+TEST(Cli, Cn0CodeCutOfRtkInsLeavesOutMostlyNlos) {
+  int rc = -1;
+  const fs::path dir =
+      simulateInto("cn0cut", "base: urban-canyon\ncamera:\n  rate_hz: 0.1\n", "--duration 40 --seed 1", &rc);
+  ASSERT_EQ(rc, 0);
+  std::ifstream sky(dir / "d/gnss/sky.csv");
+  std::string line;
+  std::getline(sky, line);
+  canyon::gnss::Cn0Template tmpl;
+  int nlos_out = 0, nlos = 0, los_out = 0, los = 0;
+  while (std::getline(sky, line)) {
+    std::stringstream ss(line);
+    std::string c[7];
+    for (auto& x : c) std::getline(ss, x, ',');
+    if (c[5] != "1") continue;  // not tracked
+    const auto sys = canyon::gnss::systemFromChar(c[1][0]);
+    ASSERT_TRUE(sys.has_value()) << c[1];
+    const double el = std::stod(c[2]) * M_PI / 180.0, cn0 = std::stod(c[6]);
+    tmpl.observe(*sys, '1', el, cn0);
+    const double d = tmpl.deficit(*sys, '1', el, cn0);
+    if (!std::isfinite(d)) continue;
+    const bool is_nlos = c[4] == "NLOS", out = d > 3.0;
+    (is_nlos ? nlos : los) += 1;
+    (is_nlos ? nlos_out : los_out) += out ? 1 : 0;
+  }
+  ASSERT_GT(nlos, 1000);
+  ASSERT_GT(los, 1000);
+  EXPECT_GT(nlos_out, 0.7 * nlos) << nlos_out << " of " << nlos << " NLOS";
+  EXPECT_LT(los_out, 0.2 * los) << los_out << " of " << los << " LOS";
+
+  std::string pos[2];
+  for (int i = 0; i < 2; ++i) {
+    const fs::path out = dir / ("rtk" + std::to_string(i) + ".pos");
+    const CliRun r = run("solve --mode rtk --dataset " + (dir / "d").string() + " --out " + out.string() +
+                         " --set rtk.inertial_cn0_slope_db=" + (i ? "0" : "0.5"));
+    ASSERT_EQ(r.rc, 0) << r.out;
+    std::ifstream f(out);
+    std::stringstream b;
+    for (std::string l; std::getline(f, l);)
+      if (l.rfind('%', 0) != 0) b << l << '\n';
+    pos[i] = b.str();
+  }
+  EXPECT_GT(pos[0].size(), 1000u);
+  EXPECT_EQ(pos[0], pos[1]);
   fs::remove_all(dir);
 }
 

@@ -103,6 +103,19 @@ TEST(StochasticModel, Cn0DeficitBeyondTheToleranceScalesCodeAndPhase) {
   EXPECT_NEAR(code_only.codeVariance(g, '1', el, zenith - 12.0) / code0, 10.0, 1e-9);
   EXPECT_DOUBLE_EQ(code_only.phaseVariance(g, '1', el, zenith - 12.0), phase0);
 
+  // Code and phase each have their own tolerance and slope: rtk-ins' steep code slope (0.5 dB per
+  // decade) all but removes the code of a signal 4 dB down, 10^((4 - 2) / 0.5) = 10^4, while its
+  // phase keeps the thermal-noise law, 10^((4 - 3) / 10).
+  o.cn0_weights_phase = true;
+  o.cn0_slope_db = 0.5;
+  o.cn0_phase_tolerance_db = 3.0;
+  CmpTracker steep(o);
+  for (int i = 0; i < 30; ++i) steep.observeCn0(g, '1', kPi / 2, zenith);
+  EXPECT_NEAR(steep.codeVariance(g, '1', el, zenith - 4.0) / code0, 1e4, 1e-6);
+  EXPECT_NEAR(steep.phaseVariance(g, '1', el, zenith - 4.0) / phase0, std::pow(10.0, 0.1), 1e-9);
+  EXPECT_DOUBLE_EQ(steep.phaseVariance(g, '1', el, zenith - 2.5), phase0);  // within the phase's tolerance
+  EXPECT_DOUBLE_EQ(steep.codeVariance(g, '1', el, zenith - 1.5), code0);
+
   o.cn0_weighting = false;
   CmpTracker off(o);
   for (int i = 0; i < 30; ++i) off.observeCn0(g, '1', kPi / 2, zenith);

@@ -95,6 +95,13 @@ TEST(SolveConfig, Cn0WeightingKeysAreChecked) {
             std::string::npos);
   EXPECT_NE(names([](SolveConfig& c) { c.rtk.stochastic.cn0_template.rolloff_db = std::nan(""); }).find("rtk.cn0_rolloff_db"),
             std::string::npos);
+  EXPECT_NE(names([](SolveConfig& c) { c.rtk.stochastic.cn0_phase_slope_db = -1.0; }).find("rtk.cn0_phase_slope_db"),
+            std::string::npos);
+  EXPECT_NE(names([](SolveConfig& c) { c.rtk.stochastic.cn0_phase_tolerance_db = -1.0; })
+                .find("rtk.cn0_phase_tolerance_db"),
+            std::string::npos);
+  EXPECT_NE(names([](SolveConfig& c) { c.rtk.inertial_cn0_slope_db = std::nan(""); }).find("rtk.inertial_cn0_slope_db"),
+            std::string::npos);
   SolveConfig fine;
   fine.validate();
 }
