@@ -115,8 +115,8 @@ void SolveConfig::bind(config::Registry& r) {
   r.add("ins.nhc_sigma_vertical_mps", ins.nhc_sigma_vertical_mps, "m/s", "sigma of the body-z velocity under the non-holonomic constraint");
   r.add("rtk.cmp_weights_phase", rtk.stochastic.cmp_weights_phase, "CMP term also weights the phase");
   r.add("rtk.cn0_weighting", rtk.stochastic.cn0_weighting, "weight by the deficit below the learned LOS C/N0");
-  r.add("rtk.cn0_tolerance_db", rtk.stochastic.cn0_tolerance_db, "dB", "deficits up to this weigh 1");
-  r.add("rtk.cn0_slope_db", rtk.stochastic.cn0_slope_db, "dB", "variances x 10^((deficit - tolerance)/slope)");
+  r.add("rtk.cn0_tolerance_db", rtk.stochastic.cn0_tolerance_db, "dB", "code: deficits up to this weigh 1");
+  r.add("rtk.cn0_slope_db", rtk.stochastic.cn0_slope_db, "dB", "code variances x 10^((deficit - tolerance)/slope)");
   r.add("rtk.cn0_weights_phase", rtk.stochastic.cn0_weights_phase, "a C/N0 factor also weights the phase");
   r.add("rtk.inertial_cn0_slope_db", rtk.inertial_cn0_slope_db, "dB", "rtk-ins: the code's C/N0 slope in place of rtk.cn0_slope_db (0: that one)");
   r.add("rtk.cn0_phase_tolerance_db", rtk.stochastic.cn0_phase_tolerance_db, "dB", "phase: deficits up to this weigh 1");
