@@ -80,7 +80,8 @@ double CmpTracker::cmpExtraVariance(const Arc& a) const {
 }
 
 double CmpTracker::codeVariance(SatId sat, char band, double el, double cn0) const {
-  const double base = elevationVariance(opt_.sigma0_code_m, el) * cn0Factor(sat, band, el, cn0, opt_.cn0_tolerance_db, opt_.cn0_slope_db);
+  const double k_cn0 = cn0Factor(sat, band, el, cn0, opt_.cn0_tolerance_db, opt_.cn0_slope_db);
+  const double base = elevationVariance(opt_.sigma0_code_m, el) * k_cn0;
   if (opt_.model == StochasticModel::Elevation) return base;
   auto it = arcs_.find({sat, band});
   if (it == arcs_.end() || !std::isfinite(it->second.indicator)) return base;  // no CMP yet: elevation model
@@ -93,7 +94,8 @@ double CmpTracker::codeVariance(SatId sat, char band, double el, double cn0) con
 }
 
 double CmpTracker::phaseVariance(SatId sat, char band, double el, double cn0) const {
-  const double k_cn0 = opt_.cn0_weights_phase ? cn0Factor(sat, band, el, cn0, opt_.cn0_phase_tolerance_db, opt_.cn0_phase_slope_db) : 1.0;
+  const double k_cn0 =
+      opt_.cn0_weights_phase ? cn0Factor(sat, band, el, cn0, opt_.cn0_phase_tolerance_db, opt_.cn0_phase_slope_db) : 1.0;
   const double base = elevationVariance(opt_.sigma0_phase_m, el) * k_cn0;
   if (opt_.model == StochasticModel::Elevation || !opt_.cmp_weights_phase) return base;
   auto it = arcs_.find({sat, band});
