@@ -11,6 +11,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 #include <optional>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -65,6 +66,22 @@ fs::path simulateInto(const std::string& name, const std::string& yaml, const st
   std::ofstream(dir / "scenario.yaml") << yaml;
   *rc = run("simulate --scenario " + (dir / "scenario.yaml").string() + " " + args + " --out " + (dir / "d").string()).rc;
   return dir;
+}
+
+// The simulator's per-satellite labels, gnss/sky.csv, one row of fields per satellite and epoch:
+// timestamp [ns], sat, elevation_deg, azimuth_deg, state (LOS/NLOS/blocked), tracked, cn0_dbhz, ...
+std::vector<std::vector<std::string>> skyRows(const fs::path& file) {
+  std::vector<std::vector<std::string>> rows;
+  std::ifstream f(file);
+  std::string line;
+  std::getline(f, line);  // header
+  while (std::getline(f, line)) {
+    std::stringstream ss(line);
+    std::vector<std::string> c;
+    for (std::string x; std::getline(ss, x, ',');) c.push_back(x);
+    if (c.size() >= 7) rows.push_back(std::move(c));
+  }
+  return rows;
 }
 
 }  // namespace
@@ -319,18 +336,11 @@ TEST(Cli, DopplerGateTakesOutNlosSatellites) {
   const CliRun r = run("solve --mode rtk-ins --dataset " + (dir / "d").string() + " --out " + (dir / "ri.pos").string() +
                        " --events " + (dir / "e.csv").string() + " --summary " + (dir / "s.json").string());
   ASSERT_EQ(r.rc, 0) << r.out;
-  // sky.csv: timestamp [ns],sat,elevation_deg,azimuth_deg,state,... -> state by (0.1 s tick, sat)
+  // state by (0.1 s tick, sat)
   std::map<std::pair<int64_t, std::string>, std::string> state;
-  std::ifstream sky(dir / "d/gnss/sky.csv");
-  std::string line;
-  std::getline(sky, line);
-  while (std::getline(sky, line)) {
-    std::stringstream ss(line);
-    std::string c[5];
-    for (auto& x : c) std::getline(ss, x, ',');
-    state[{std::llround(std::stod(c[0]) * 1e-8), c[1]}] = c[4];
-  }
+  for (const auto& c : skyRows(dir / "d/gnss/sky.csv")) state[{std::llround(std::stod(c[0]) * 1e-8), c[1]}] = c[4];
   ASSERT_GT(state.size(), 1000u);
+  std::string line;
   std::ifstream ev(dir / "e.csv");
   int nlos = 0, other = 0;
   std::getline(ev, line);
@@ -365,15 +375,9 @@ TEST(Cli, Cn0CodeCutOfRtkInsLeavesOutMostlyNlos) {
   const fs::path dir =
       simulateInto("cn0cut", "base: urban-canyon\ncamera:\n  rate_hz: 0.1\n", "--duration 40 --seed 1", &rc);
   ASSERT_EQ(rc, 0);
-  std::ifstream sky(dir / "d/gnss/sky.csv");
-  std::string line;
-  std::getline(sky, line);
   canyon::gnss::Cn0Template tmpl;
   int nlos_out = 0, nlos = 0, los_out = 0, los = 0;
-  while (std::getline(sky, line)) {
-    std::stringstream ss(line);
-    std::string c[7];
-    for (auto& x : c) std::getline(ss, x, ',');
+  for (const auto& c : skyRows(dir / "d/gnss/sky.csv")) {
     if (c[5] != "1") continue;  // not tracked
     const auto sys = canyon::gnss::systemFromChar(c[1][0]);
     ASSERT_TRUE(sys.has_value()) << c[1];
