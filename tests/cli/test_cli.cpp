@@ -68,6 +68,15 @@ fs::path simulateInto(const std::string& name, const std::string& yaml, const st
   return dir;
 }
 
+// The first 40 s of the urban canyon, seed 1, without images, in tmpDir() / name: a street and a
+// corner with NLOS signals of both kinds, changing and constant path length.
+fs::path canyonStart(const std::string& name) {
+  int rc = -1;
+  const fs::path dir = simulateInto(name, "base: urban-canyon\ncamera:\n  rate_hz: 0.1\n", "--duration 40 --seed 1", &rc);
+  EXPECT_EQ(rc, 0);
+  return dir;
+}
+
 // The simulator's per-satellite labels, gnss/sky.csv, one row of fields per satellite and epoch:
 // timestamp [ns], sat, elevation_deg, azimuth_deg, state (LOS/NLOS/blocked), tracked, cn0_dbhz, ...
 std::vector<std::vector<std::string>> skyRows(const fs::path& file) {
@@ -329,10 +338,8 @@ TEST(Cli, RtkInsBridgesTheTunnelAndFixesAgain) {
 // (gnss/sky.csv: LOS / NLOS per satellite and epoch), must be NLOS nearly always; the urban
 // canyon's first 40 s hold a street and a corner where several such reflections are tracked.
 TEST(Cli, DopplerGateTakesOutNlosSatellites) {
-  int rc = -1;
-  const fs::path dir =
-      simulateInto("dgate", "base: urban-canyon\ncamera:\n  rate_hz: 0.1\n", "--duration 40 --seed 1", &rc);
-  ASSERT_EQ(rc, 0);
+  const fs::path dir = canyonStart("dgate");
+  ASSERT_TRUE(fs::exists(dir / "d/gnss/sky.csv"));
   const CliRun r = run("solve --mode rtk-ins --dataset " + (dir / "d").string() + " --out " + (dir / "ri.pos").string() +
                        " --events " + (dir / "e.csv").string() + " --summary " + (dir / "s.json").string());
   ASSERT_EQ(r.rc, 0) << r.out;
@@ -371,10 +378,8 @@ TEST(Cli, DopplerGateTakesOutNlosSatellites) {
 // puts most NLOS signals, and few LOS ones, more than 3 dB below it. Measured on seed 1's 40 s:
 // 2061 of 2581 NLOS signals (80 %) and 231 of 2130 LOS ones (11 %). The key must leave rtk alone.
 TEST(Cli, Cn0CodeCutOfRtkInsLeavesOutMostlyNlos) {
-  int rc = -1;
-  const fs::path dir =
-      simulateInto("cn0cut", "base: urban-canyon\ncamera:\n  rate_hz: 0.1\n", "--duration 40 --seed 1", &rc);
-  ASSERT_EQ(rc, 0);
+  const fs::path dir = canyonStart("cn0cut");
+  ASSERT_TRUE(fs::exists(dir / "d/gnss/sky.csv"));
   canyon::gnss::Cn0Template tmpl;
   int nlos_out = 0, nlos = 0, los_out = 0, los = 0;
   for (const auto& c : skyRows(dir / "d/gnss/sky.csv")) {
