@@ -58,7 +58,7 @@ struct RtkOptions {
   /// (0: that one). 0.5 all but leaves out code more than a decibel past the tolerance: with the
   /// IMU carrying the window, fewer satellites cost less than their NLOS delay. rtk keeps 10: there
   /// the phase left without its code drags the float (forty canyon seeds, docs/rtk_ins.md,
-  /// "Session 11": rtk 8.51 m with 0.5 against 7.85 m; rtk-ins 4.77 m against 6.87 m).
+  /// "Session 11": rtk 8.51 m with 0.5 against 7.96 m; rtk-ins 4.77 m against 6.87 m).
   double inertial_cn0_slope_db = 0.5;
   int max_outlier_rounds = 4;
   double ratio_threshold = 3.0;      ///< LAMBDA ratio test
