@@ -127,7 +127,7 @@ Command addSolveCommand(CLI::App& root) {
       ->check(CLI::IsMember(pipeline::presetNames()));
   c->add_option("--set", args->sets, "KEY=VALUE configuration override (repeatable)");
   c->add_option("--summary", args->summary, "write a JSON summary of the run");
-  c->add_option("--events", args->events, "rtk modes: write the estimator's events (window restarts, dropped epochs, Doppler-gated satellites) as CSV");
+  c->add_option("--events", args->events, "rtk modes: write the estimator's events (window restarts, dropped epochs, each gated satellite and outlier signal) as CSV");
   c->add_flag("--print-config", args->print_config, "print the effective configuration and exit");
   c->add_flag("--strict", args->strict, "treat warnings about damaged input as errors (exit 3)");
   return {c, [args, c] { return runSolve(*args, *c); }};

@@ -226,6 +226,7 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
         [&](const SignalSd& x) { return std::sqrt(2.0 * cmp_.codeVariance(x.sat, x.band, x.el, x.cn0_dbhz)); }, sig_p,
         opt_.innovation_gate_sigma);
     out.rejected += static_cast<int>(gated.size());
+    for (SatId sat : gated) out.rejections.push_back({Rejection::Kind::CodeGate, sat});
   }
   // rtk-ins: satellites whose range rate disagrees with the IMU-predicted velocity sit out too.
   // That is a reflection whose path length changes as the vehicle moves (innovation_gate.h);
@@ -236,8 +237,10 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
         sd, p0, antennaVelocity(*predicted),
         [&](const SignalSd& x) { return opt_.sigma_doppler_mps / std::max(std::sin(x.el), 0.1); },
         opt_.doppler_gate_floor_mps, opt_.doppler_gate_sigma);
-    for (SatId sat : doppler_gated) out.rejected += gated.insert(sat).second ? 1 : 0;
-    out.doppler_gated.assign(doppler_gated.begin(), doppler_gated.end());
+    for (SatId sat : doppler_gated) {
+      out.rejected += gated.insert(sat).second ? 1 : 0;
+      out.rejections.push_back({Rejection::Kind::DopplerGate, sat});
+    }
   }
   addDoppler(sd, s, doppler_gated);
   // Groups by system and band; the reference is the highest satellite.
@@ -317,6 +320,8 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
     if (wg < 0) break;
     ++out.rejected;
     const auto gi = static_cast<std::size_t>(wg), si = static_cast<std::size_t>(wi);
+    const SignalSd& bad = wphase ? *phase_groups[gi].sigs[si] : *code_groups[gi].sigs[si];
+    out.rejections.push_back({wphase ? Rejection::Kind::PhaseOutlier : Rejection::Kind::CodeOutlier, bad.sat, bad.band});
     if (wphase) {
       auto& pg = phase_groups[gi];
       dense_.removeResidualBlock(window_.problem(), pg.id);

@@ -12,12 +12,14 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
 #include "estimator/gnss_window.h"
 #include "estimator/inertial_model.h"
+#include "estimator/rejection.h"
 #include "estimator/window_solver.h"
 #include "gnss/cycle_slip.h"
 #include "gnss/ephemeris.h"
@@ -94,7 +96,7 @@ struct RtkEpochResult {
   int num_sats = 0;
   double age_s = 0.0;
   int rejected = 0;  ///< DD observations rejected as outliers
-  std::vector<gnss::SatId> doppler_gated;  ///< rtk-ins: satellites the Doppler gate took out
+  std::vector<Rejection> rejections;  ///< what `rejected` counts, one by one (a dropped epoch aside)
   bool restarted = false;  ///< the window restarted at this epoch (gap, divergence, far from SPP)
   bool has_attitude = false;  ///< inertial states
   Eigen::Quaterniond q_w_b = Eigen::Quaterniond::Identity();  ///< body -> ENU at the inertial origin

@@ -96,6 +96,7 @@ RunStats runRtk(const SolveConfig& cfg, const GnssInputs& in, SolutionWriter& ou
       const auto r = rtk.process(epoch, *base, age, spp.pos,
                                  spp.has_velocity ? std::optional<Eigen::Vector3d>(spp.vel) : std::nullopt);
       st.rejected_obs += static_cast<std::size_t>(r.rejected);
+      st.noteRejections(epoch.time, r.rejections);
       st.noteEvent(epoch.time, r.restarted, r.note);
       if (r.valid) {
         e = toSolution(r);

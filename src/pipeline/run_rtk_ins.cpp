@@ -142,7 +142,7 @@ RunStats runRtkIns(const SolveConfig& cfg, const GnssInputs& in, const InsInputs
       rtk.setSatelliteScreen(sppScreen(cfg, spp));
       r = rtk.process(epoch, *base, age, spp.pos, spp.has_velocity ? std::optional<Eigen::Vector3d>(spp.vel) : std::nullopt, t);
       st.rejected_obs += static_cast<std::size_t>(r.rejected);
-      for (const gnss::SatId sat : r.doppler_gated) st.events.push_back({t, "Doppler gate", sat.toString()});
+      st.noteRejections(t, r.rejections);
     } else {
       r = rtk.processImuOnly(t);
     }

@@ -6,11 +6,13 @@
 #include <vector>
 
 #include "common/time.h"
+#include "estimator/rejection.h"
 
 namespace canyon::pipeline {
 
 /// A decision of the estimator at one epoch: a window restart, an epoch's GNSS dropped, a
-/// satellite taken out by the Doppler gate (detail: the satellite).
+/// satellite taken out by a gate (detail: the satellite) or a signal by the outlier test
+/// (detail: the satellite and its band).
 struct EstimatorEvent {
   GpsTime time;
   std::string what;    ///< the kind, counted by --summary
@@ -32,6 +34,12 @@ struct RunStats {
   void noteEvent(GpsTime t, bool restarted, const std::string& note) {
     window_restarts += restarted ? 1 : 0;
     if (restarted || !note.empty()) events.push_back({t, note.empty() ? "window reset" : note, {}});
+  }
+
+  /// Records each satellite or signal the window left out of the epoch at t.
+  void noteRejections(GpsTime t, const std::vector<estimator::Rejection>& rejections) {
+    for (const estimator::Rejection& r : rejections)
+      events.push_back({t, r.name(), r.sat.toString() + (r.band ? std::string(" band ") + r.band : std::string())});
   }
 
   double fixRate() const {

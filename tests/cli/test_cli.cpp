@@ -333,42 +333,77 @@ TEST(Cli, RtkInsBridgesTheTunnelAndFixesAgain) {
   fs::remove_all(dir);
 }
 
-// The rtk-ins Doppler gate takes out reflections whose path length changes as the car moves. In
-// the simulated canyon its --events satellites, checked against the simulator's own labels
-// (gnss/sky.csv: LOS / NLOS per satellite and epoch), must be NLOS nearly always; the urban
-// canyon's first 40 s hold a street and a corner where several such reflections are tracked.
-TEST(Cli, DopplerGateTakesOutNlosSatellites) {
+// Every observation the window leaves out is an --events line naming the satellite and why:
+// "code gate" and "Doppler gate" (rtk-ins, against the IMU prediction), "code outlier" and
+// "phase outlier" with the band (both modes, the residual test after the solve). The rtk-ins
+// Doppler gate takes out reflections whose path length changes as the car moves; the code
+// outlier test takes out delayed code. Checked against the simulator's own labels (gnss/sky.csv:
+// LOS / NLOS per satellite and epoch), both must hit NLOS satellites nearly always; the urban
+// canyon's first 40 s hold a street and a corner with reflections of both kinds. Measured on
+// them: Doppler gate 221 of 221 NLOS; code outliers 1144 of 1198 (rtk) and 690 of 711 (rtk-ins).
+// Phase outliers are not checked: half of them are LOS phase that disagrees with a float the
+// NLOS dragged. Without dropped epochs (none here) the lines add up to the summary's
+// rejected_observations.
+TEST(Cli, RejectionEventsAreMostlyNlosAndAddUpToTheCount) {
   const fs::path dir = canyonStart("dgate");
   ASSERT_TRUE(fs::exists(dir / "d/gnss/sky.csv"));
-  const CliRun r = run("solve --mode rtk-ins --dataset " + (dir / "d").string() + " --out " + (dir / "ri.pos").string() +
-                       " --events " + (dir / "e.csv").string() + " --summary " + (dir / "s.json").string());
-  ASSERT_EQ(r.rc, 0) << r.out;
   // state by (0.1 s tick, sat)
   std::map<std::pair<int64_t, std::string>, std::string> state;
   for (const auto& c : skyRows(dir / "d/gnss/sky.csv")) state[{std::llround(std::stod(c[0]) * 1e-8), c[1]}] = c[4];
   ASSERT_GT(state.size(), 1000u);
-  std::string line;
-  std::ifstream ev(dir / "e.csv");
-  int nlos = 0, other = 0;
-  std::getline(ev, line);
-  while (std::getline(ev, line)) {
-    std::stringstream ss(line);
-    std::string week, tow, what;
-    std::getline(ss, week, ',');
-    std::getline(ss, tow, ',');
-    std::getline(ss, what);
-    if (what.rfind("Doppler gate ", 0) != 0) continue;
-    // GPS time in ns is the simulator's timestamp (weeks of 604800 s since 1980-01-06).
-    const double ns = (std::stod(week) * 604800.0 + std::stod(tow)) * 1e9;
-    const auto it = state.find({std::llround(ns * 1e-8), what.substr(13)});
-    (it != state.end() && it->second == "NLOS" ? nlos : other) += 1;
+  for (const std::string mode : {"rtk", "rtk-ins"}) {
+    SCOPED_TRACE(mode);
+    const CliRun r = run("solve --mode " + mode + " --dataset " + (dir / "d").string() + " --out " +
+                         (dir / "s.pos").string() + " --events " + (dir / "e.csv").string() + " --summary " +
+                         (dir / "s.json").string());
+    ASSERT_EQ(r.rc, 0) << r.out;
+    std::map<std::string, std::pair<int, int>> tally;  // kind -> (NLOS, other)
+    int other_events = 0;
+    std::string line;
+    std::ifstream ev(dir / "e.csv");
+    std::getline(ev, line);
+    while (std::getline(ev, line)) {
+      std::stringstream ss(line);
+      std::string week, tow, what;
+      std::getline(ss, week, ',');
+      std::getline(ss, tow, ',');
+      std::getline(ss, what);
+      std::string kind;
+      for (const char* k : {"code gate ", "Doppler gate ", "code outlier ", "phase outlier "})
+        if (what.rfind(k, 0) == 0) kind = k;
+      if (kind.empty()) {
+        ++other_events;
+        continue;
+      }
+      const std::string sat = what.substr(kind.size(), 3);
+      if (kind.find("outlier") != std::string::npos) EXPECT_EQ(what.substr(kind.size() + 3, 6), " band ") << what;
+      // GPS time in ns is the simulator's timestamp (weeks of 604800 s since 1980-01-06).
+      const double ns = (std::stod(week) * 604800.0 + std::stod(tow)) * 1e9;
+      const auto it = state.find({std::llround(ns * 1e-8), sat});
+      auto& [nlos, other] = tally[kind.substr(0, kind.size() - 1)];
+      (it != state.end() && it->second == "NLOS" ? nlos : other) += 1;
+    }
+    EXPECT_EQ(other_events, 0);  // no restarts or dropped epochs, which count apart
+    std::ifstream js(dir / "s.json");
+    std::stringstream j;
+    j << js.rdbuf();
+    int total = 0;
+    for (const auto& [kind, n] : tally) {
+      total += n.first + n.second;
+      EXPECT_NE(j.str().find("\"" + kind + "\": " + std::to_string(n.first + n.second)), std::string::npos) << j.str();
+    }
+    EXPECT_NE(j.str().find("\"rejected_observations\": " + std::to_string(total)), std::string::npos) << j.str();
+    const auto [code_nlos, code_other] = tally["code outlier"];
+    EXPECT_GT(code_nlos, 300);
+    EXPECT_GT(code_nlos, 9 * code_other) << code_nlos << " NLOS, " << code_other << " not";
+    if (mode == "rtk") {
+      EXPECT_EQ(tally.count("code gate") + tally.count("Doppler gate"), 0u);  // no IMU, no gates
+    } else {
+      const auto [dop_nlos, dop_other] = tally["Doppler gate"];
+      EXPECT_GT(dop_nlos, 30);
+      EXPECT_GT(dop_nlos, 9 * dop_other) << dop_nlos << " NLOS, " << dop_other << " not";
+    }
   }
-  EXPECT_GT(nlos, 30);
-  EXPECT_GT(nlos, 9 * other) << nlos << " NLOS, " << other << " not";
-  std::ifstream js(dir / "s.json");
-  std::stringstream j;
-  j << js.rdbuf();
-  EXPECT_NE(j.str().find("\"Doppler gate\": " + std::to_string(nlos + other)), std::string::npos) << j.str();
   fs::remove_all(dir);
 }
 
