@@ -33,6 +33,8 @@ class LocalLevelFrame {
 
   Eigen::Vector3d toEcef(const Eigen::Vector3d& p_w) const { return origin_e_ + R_w_e_.transpose() * p_w; }
   Eigen::Vector3d fromEcef(const Eigen::Vector3d& p_e) const { return R_w_e_ * (p_e - origin_e_); }
+  /// A vector (velocity, direction) of w in ECEF.
+  Eigen::Vector3d vecToEcef(const Eigen::Vector3d& v_w) const { return R_w_e_.transpose() * v_w; }
 
  private:
   Geodetic origin_;

@@ -18,7 +18,7 @@
 #include "common/geodesy.h"
 #include "common/time.h"
 #include "gnss/ephemeris.h"
-#include "sim/local_frame.h"
+#include "imu/earth_model.h"
 #include "sim/random.h"
 #include "sim/scenario.h"
 
@@ -59,7 +59,7 @@ double noiseScale(const GnssThermalSpec& spec, double cn0_dbhz);
 class AtmosphereTruth {
  public:
   /// `toward_base_w`: horizontal unit vector from the origin toward the base (world frame).
-  AtmosphereTruth(const GnssSpec& spec, const gnss::Klobuchar& klobuchar, const LocalFrame& frame,
+  AtmosphereTruth(const GnssSpec& spec, const gnss::Klobuchar& klobuchar, const imu::LocalLevelFrame& frame,
                   const Eigen::Vector3d& toward_base_w);
   /// Ionospheric group delay at GPS L1 (scale to f by (f_L1 / f)^2), m.
   double ionoL1(GpsTime t, const Eigen::Vector3d& rx_e, const Geodetic& rx, const AzEl& azel) const;
@@ -71,7 +71,7 @@ class AtmosphereTruth {
   GnssIonoSpec iono_;
   GnssTropoSpec tropo_;
   gnss::Klobuchar klob_;
-  LocalFrame frame_;
+  imu::LocalLevelFrame frame_;
   Eigen::Vector3d dir_w_;
 };
 

@@ -4,7 +4,7 @@
 
 namespace canyon::sim {
 
-void idealImu(const BodyState& x, const LocalFrame& frame, Eigen::Vector3d& w_ib_b, Eigen::Vector3d& f_b) {
+void idealImu(const BodyState& x, const imu::LocalLevelFrame& frame, Eigen::Vector3d& w_ib_b, Eigen::Vector3d& f_b) {
   const Eigen::Matrix3d R_b_w = x.R_w_b.transpose();
   const Eigen::Vector3d& omega = frame.omegaIe();
   f_b = R_b_w * (x.a_w_b - frame.gravity(x.p_w_b) + 2.0 * omega.cross(x.v_w_b));
@@ -39,7 +39,7 @@ void ImuErrorModel::apply(const Eigen::Vector3d& w, const Eigen::Vector3d& f, Ei
   }
 }
 
-std::vector<ImuSample> synthesizeImu(const VehicleTrajectory& traj, const LocalFrame& frame, const ImuSpec& spec,
+std::vector<ImuSample> synthesizeImu(const VehicleTrajectory& traj, const imu::LocalLevelFrame& frame, const ImuSpec& spec,
                                      uint64_t seed, GpsTime start, double duration_s) {
   const auto period_ns = static_cast<int64_t>(std::llround(1e9 / spec.rate_hz));
   const auto n = static_cast<std::size_t>(std::llround(duration_s * spec.rate_hz));

@@ -5,7 +5,7 @@
 // Omega = omega_ie_w (constant in w) against inertial space. For a body at r (from the Earth's
 // centre) with velocity v = dr/dt|_w and acceleration a = d2r/dt2|_w, the inertial acceleration
 // is a + 2 Omega x v + Omega x (Omega x r) and equals f + G (specific force plus gravitation).
-// With gravity g = G - Omega x (Omega x r) (local_frame.h):
+// With gravity g = G - Omega x (Omega x r) (imu/earth_model.h):
 //   f_b    = R_b_w (a_w - g_w(p) + 2 Omega_w x v_w)
 //   w_ib_b = w_wb_b + R_b_w Omega_w
 // This is the usual navigation-frame form f_b = R_b_n (a_n - g_n + (2 omega_ie + omega_en) x v_n)
@@ -25,7 +25,7 @@
 
 #include "common/calibration.h"
 #include "common/time.h"
-#include "sim/local_frame.h"
+#include "imu/earth_model.h"
 #include "sim/random.h"
 #include "sim/scenario.h"
 #include "sim/trajectory.h"
@@ -39,7 +39,7 @@ struct ImuSample {
 };
 
 /// Error-free angular rate w_ib_b and specific force f_b of a body state.
-void idealImu(const BodyState& x, const LocalFrame& frame, Eigen::Vector3d& w_ib_b, Eigen::Vector3d& f_b);
+void idealImu(const BodyState& x, const imu::LocalLevelFrame& frame, Eigen::Vector3d& w_ib_b, Eigen::Vector3d& f_b);
 
 /// The realised error parameters of a run (truth for checking bias estimates).
 struct ImuErrorState {
@@ -66,7 +66,7 @@ class ImuErrorModel {
 };
 
 /// Samples at start + k / rate for k = 0 .. round(duration * rate) - 1.
-std::vector<ImuSample> synthesizeImu(const VehicleTrajectory& traj, const LocalFrame& frame, const ImuSpec& spec,
+std::vector<ImuSample> synthesizeImu(const VehicleTrajectory& traj, const imu::LocalLevelFrame& frame, const ImuSpec& spec,
                                      uint64_t seed, GpsTime start, double duration_s);
 
 /// The noise figures of a grade as calib.yaml holds them.

@@ -13,7 +13,7 @@
 #include <Eigen/Geometry>
 
 #include "sim/imu_synth.h"
-#include "sim/local_frame.h"
+#include "imu/earth_model.h"
 
 namespace canyon::sim {
 
@@ -25,7 +25,7 @@ struct NavState {
 
 class ReferenceIntegrator {
  public:
-  ReferenceIntegrator(const LocalFrame& frame, const NavState& start) : frame_(frame), x_(start) {}
+  ReferenceIntegrator(const imu::LocalLevelFrame& frame, const NavState& start) : frame_(frame), x_(start) {}
 
   /// Advances by dt_s from sample a to sample b (a at the current time, b at the end).
   void step(const ImuSample& a, const ImuSample& b, double dt_s);
@@ -39,7 +39,7 @@ class ReferenceIntegrator {
   Deriv deriv(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector4d& q, const Eigen::Vector3d& w,
               const Eigen::Vector3d& f) const;
 
-  LocalFrame frame_;
+  imu::LocalLevelFrame frame_;
   NavState x_;
 };
 

@@ -111,15 +111,15 @@ std::string Scenario::validate() const {
     c(finite(b.e_m) && finite(b.n_m) && finite(b.yaw_deg), key, "must have finite values");
   }
   for (std::size_t i = 0; i < k.streets.size(); ++i) {
-    const auto& t = k.streets[i];
+    const auto& st = k.streets[i];
     const std::string key = fmt::format("city.streets[{}]", i);
-    c(t.axis == "ns" || t.axis == "ew", key + ".axis", "must be ns or ew");
-    const int n = t.axis == "ew" ? k.streets_ew : k.streets_ns;
-    c(t.offset >= -(n / 2) && t.offset < n - n / 2, key + ".offset", "must name a street of the grid");
-    c(finite(t.width_m) && t.width_m >= 2.0 * k.sidewalk_m + 6.0 && t.width_m <= 200.0, key + ".width_m",
+    c(st.axis == "ns" || st.axis == "ew", key + ".axis", "must be ns or ew");
+    const int n = st.axis == "ew" ? k.streets_ew : k.streets_ns;
+    c(st.offset >= -(n / 2) && st.offset < n - n / 2, key + ".offset", "must name a street of the grid");
+    c(finite(st.width_m) && st.width_m >= 2.0 * k.sidewalk_m + 6.0 && st.width_m <= 200.0, key + ".width_m",
       "must leave at least 6 m of road between the sidewalks and be <= 200");
-    c(finite(t.height_min_m) && t.height_min_m > 0.0, key + ".height_min_m", "must be > 0");
-    c(finite(t.height_max_m) && t.height_max_m >= t.height_min_m && t.height_max_m <= 1000.0,
+    c(finite(st.height_min_m) && st.height_min_m > 0.0, key + ".height_min_m", "must be > 0");
+    c(finite(st.height_max_m) && st.height_max_m >= st.height_min_m && st.height_max_m <= 1000.0,
       key + ".height_max_m", "must be in [height_min_m, 1000]");
   }
 

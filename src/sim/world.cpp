@@ -21,7 +21,7 @@ World buildWorld(const Scenario& scenario, uint64_t seed) {
   w.scenario = scenario;
   w.seed = seed;
   w.start = scenario.startTime();
-  w.frame = LocalFrame(scenario.origin.lat_deg, scenario.origin.lon_deg, scenario.origin.h_m);
+  w.frame = imu::LocalLevelFrame(Geodetic{scenario.origin.lat_deg * kDeg, scenario.origin.lon_deg * kDeg, scenario.origin.h_m});
   w.grid = StreetGrid(scenario.city);
   auto& traj = w.scenario.trajectory;
   if (traj.waypoints.empty())

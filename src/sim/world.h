@@ -8,7 +8,7 @@
 #include "common/calibration.h"
 #include "common/time.h"
 #include "sim/city_model.h"
-#include "sim/local_frame.h"
+#include "imu/earth_model.h"
 #include "sim/scenario.h"
 #include "sim/street_grid.h"
 #include "sim/traffic.h"
@@ -20,7 +20,7 @@ struct World {
   Scenario scenario;       ///< as used: waypoints resolved
   uint64_t seed = 0;       ///< run seed (sensor noise)
   GpsTime start;           ///< GPS time of t = 0
-  LocalFrame frame;
+  imu::LocalLevelFrame frame;
   StreetGrid grid;
   CityModel city;          ///< buildings and tunnel
   VehicleTrajectory trajectory;

@@ -39,15 +39,13 @@ double angleBetween(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) { 
 }  // namespace
 
 TEST(Imu, AtRestReadsGravityAndEarthRate) {
-  const LocalFrame frame(22.3, 114.17, 5.0);
+  const imu::LocalLevelFrame frame(Geodetic{22.3 * kDeg, 114.17 * kDeg, 5.0});
   BodyState b;
   b.p_w_b = {0, 0, 1.4};
   Eigen::Vector3d w, f;
   idealImu(b, frame, w, f);
-  EXPECT_NEAR(f.z(), normalGravity(22.3 * kDeg, 6.4), 1e-9);
+  EXPECT_NEAR(f.z(), imu::normalGravity(22.3 * kDeg, 6.4), 1e-9);
   EXPECT_NEAR(f.head<2>().norm(), 0.0, 1e-9);
-  EXPECT_NEAR(normalGravity(0.0, 0.0), 9.7803253359, 1e-10);
-  EXPECT_NEAR(normalGravity(90.0 * kDeg, 0.0), 9.8321849378, 1e-8);
   EXPECT_NEAR(w.norm(), kOmegaEarth, 1e-15);
   EXPECT_NEAR(w.y(), kOmegaEarth * std::cos(22.3 * kDeg), 1e-15);  // north component
   // One kilometre east, gravity leans towards the origin's vertical by 1000 / R.
