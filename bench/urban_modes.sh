@@ -47,3 +47,21 @@ awk -F'|' '{for (i = 3; i <= 8; ++i) if ($i !~ /^ *- *$/) { m[i] += $i; c[i]++ }
             rw += $3 * $4; iw += $6 * $7}
   END {printf "| mean |"; for (i = 3; i <= 8; ++i) printf(c[i] ? " %.2f |" : " - |", c[i] ? m[i] / c[i] : 0); print "";
        printf "| pooled | | %.2f | | | %.2f | |\n", (m[3] > 0 ? rw / m[3] : 0), (m[6] > 0 ? iw / m[6] : 0)}' "$out/rows"
+# Issue 5 asks for a 3D RMS 40 % lower. How sure is the mean reduction, 1 - mean(rtk-ins) /
+# mean(rtk), given that each seed is a draw? Resampling the seeds (pairs of rtk and rtk-ins rows)
+# 5000 times gives a 90 % interval and the share of resamples at 40 % or more.
+python3 - "$out/rows" <<'PY'
+import random, sys
+rows = [line.split("|") for line in open(sys.argv[1])]
+r = [float(c[4]) for c in rows]
+i = [float(c[7]) for c in rows]
+n, rng = len(r), random.Random(1)
+red = []
+for _ in range(5000):
+    idx = [rng.randrange(n) for _ in range(n)]
+    red.append(1 - sum(i[k] for k in idx) / sum(r[k] for k in idx))
+red.sort()
+print(f"\n3D RMS of rtk-ins {100 * (1 - sum(i) / sum(r)):.1f} % below rtk over {n} seeds; 90 % interval over "
+      f"resampled seeds {100 * red[250]:.1f} to {100 * red[4749]:.1f} %; "
+      f"{100 * sum(x >= 0.4 for x in red) / len(red):.0f} % of the resamples reach 40 %")
+PY
