@@ -321,7 +321,8 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
     ++out.rejected;
     const auto gi = static_cast<std::size_t>(wg), si = static_cast<std::size_t>(wi);
     const SignalSd& bad = wphase ? *phase_groups[gi].sigs[si] : *code_groups[gi].sigs[si];
-    out.rejections.push_back({wphase ? Rejection::Kind::PhaseOutlier : Rejection::Kind::CodeOutlier, bad.sat, bad.band});
+    out.rejections.push_back(
+        {wphase ? Rejection::Kind::PhaseOutlier : Rejection::Kind::CodeOutlier, bad.sat, bad.band});
     if (wphase) {
       auto& pg = phase_groups[gi];
       dense_.removeResidualBlock(window_.problem(), pg.id);

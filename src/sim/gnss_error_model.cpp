@@ -28,8 +28,8 @@ double noiseScale(const GnssThermalSpec& spec, double cn0_dbhz) {
   return std::sqrt(std::pow(10.0, (spec.cn0_zenith_dbhz - cn0_dbhz) / 10.0));
 }
 
-AtmosphereTruth::AtmosphereTruth(const GnssSpec& spec, const gnss::Klobuchar& klobuchar, const imu::LocalLevelFrame& frame,
-                                 const Eigen::Vector3d& toward_base_w)
+AtmosphereTruth::AtmosphereTruth(const GnssSpec& spec, const gnss::Klobuchar& klobuchar,
+                                 const imu::LocalLevelFrame& frame, const Eigen::Vector3d& toward_base_w)
     : iono_(spec.ionosphere), tropo_(spec.troposphere), klob_(klobuchar), frame_(frame), dir_w_(toward_base_w) {}
 
 double AtmosphereTruth::along(const Eigen::Vector3d& rx_e) const {

@@ -39,8 +39,8 @@ void ImuErrorModel::apply(const Eigen::Vector3d& w, const Eigen::Vector3d& f, Ei
   }
 }
 
-std::vector<ImuSample> synthesizeImu(const VehicleTrajectory& traj, const imu::LocalLevelFrame& frame, const ImuSpec& spec,
-                                     uint64_t seed, GpsTime start, double duration_s) {
+std::vector<ImuSample> synthesizeImu(const VehicleTrajectory& traj, const imu::LocalLevelFrame& frame,
+                                     const ImuSpec& spec, uint64_t seed, GpsTime start, double duration_s) {
   const auto period_ns = static_cast<int64_t>(std::llround(1e9 / spec.rate_hz));
   const auto n = static_cast<std::size_t>(std::llround(duration_s * spec.rate_hz));
   ImuErrorModel errors(spec, seed);

@@ -66,8 +66,8 @@ class ImuErrorModel {
 };
 
 /// Samples at start + k / rate for k = 0 .. round(duration * rate) - 1.
-std::vector<ImuSample> synthesizeImu(const VehicleTrajectory& traj, const imu::LocalLevelFrame& frame, const ImuSpec& spec,
-                                     uint64_t seed, GpsTime start, double duration_s);
+std::vector<ImuSample> synthesizeImu(const VehicleTrajectory& traj, const imu::LocalLevelFrame& frame,
+                                     const ImuSpec& spec, uint64_t seed, GpsTime start, double duration_s);
 
 /// The noise figures of a grade as calib.yaml holds them.
 ImuCalibration imuCalibration(const ImuSpec& spec);

@@ -21,7 +21,8 @@ World buildWorld(const Scenario& scenario, uint64_t seed) {
   w.scenario = scenario;
   w.seed = seed;
   w.start = scenario.startTime();
-  w.frame = imu::LocalLevelFrame(Geodetic{scenario.origin.lat_deg * kDeg, scenario.origin.lon_deg * kDeg, scenario.origin.h_m});
+  const auto& o = scenario.origin;
+  w.frame = imu::LocalLevelFrame(Geodetic{o.lat_deg * kDeg, o.lon_deg * kDeg, o.h_m});
   w.grid = StreetGrid(scenario.city);
   auto& traj = w.scenario.trajectory;
   if (traj.waypoints.empty())

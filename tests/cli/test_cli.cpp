@@ -342,8 +342,8 @@ TEST(Cli, RtkInsBridgesTheTunnelAndFixesAgain) {
 // canyon's first 40 s hold a street and a corner with reflections of both kinds. Measured on
 // them: Doppler gate 221 of 221 NLOS; code outliers 1144 of 1198 (rtk) and 690 of 711 (rtk-ins).
 // Phase outliers are not checked: half of them are LOS phase that disagrees with a float the
-// NLOS dragged. Without dropped epochs (none here) the lines add up to the summary's
-// rejected_observations.
+// NLOS dragged. Without dropped epochs (none here; their satellites count apart) the lines add
+// up to the summary's rejected_observations.
 TEST(Cli, RejectionEventsAreMostlyNlosAndAddUpToTheCount) {
   const fs::path dir = canyonStart("dgate");
   ASSERT_TRUE(fs::exists(dir / "d/gnss/sky.csv"));
@@ -358,7 +358,7 @@ TEST(Cli, RejectionEventsAreMostlyNlosAndAddUpToTheCount) {
                          (dir / "s.json").string());
     ASSERT_EQ(r.rc, 0) << r.out;
     std::map<std::string, std::pair<int, int>> tally;  // kind -> (NLOS, other)
-    int other_events = 0;
+    int dropped_epochs = 0;
     std::string line;
     std::ifstream ev(dir / "e.csv");
     std::getline(ev, line);
@@ -372,7 +372,7 @@ TEST(Cli, RejectionEventsAreMostlyNlosAndAddUpToTheCount) {
       for (const char* k : {"code gate ", "Doppler gate ", "code outlier ", "phase outlier "})
         if (what.rfind(k, 0) == 0) kind = k;
       if (kind.empty()) {
-        ++other_events;
+        dropped_epochs += what.find("dropped") != std::string::npos;  // its satellites count apart
         continue;
       }
       const std::string sat = what.substr(kind.size(), 3);
@@ -383,7 +383,7 @@ TEST(Cli, RejectionEventsAreMostlyNlosAndAddUpToTheCount) {
       auto& [nlos, other] = tally[kind.substr(0, kind.size() - 1)];
       (it != state.end() && it->second == "NLOS" ? nlos : other) += 1;
     }
-    EXPECT_EQ(other_events, 0);  // no restarts or dropped epochs, which count apart
+    ASSERT_EQ(dropped_epochs, 0) << "the sum below holds only without dropped epochs";
     std::ifstream js(dir / "s.json");
     std::stringstream j;
     j << js.rdbuf();
