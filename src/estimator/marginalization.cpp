@@ -23,6 +23,15 @@ std::vector<double*> MarginalizationPrior::parameterBlocks() const {
   return p;
 }
 
+bool MarginalizationPrior::shiftBlock(const double* address, const Eigen::VectorXd& d) {
+  for (Block& b : blocks_)
+    if (b.address == address && !b.manifold && b.x0.size() == d.size()) {
+      b.x0 += d;
+      return true;
+    }
+  return false;
+}
+
 bool MarginalizationPrior::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
   const int total_tangent = static_cast<int>(J0_.cols());
   Eigen::VectorXd dx(total_tangent);

@@ -43,6 +43,9 @@ class MarginalizationPrior : public ceres::CostFunction {
 
   const std::vector<Block>& blocks() const { return blocks_; }
   std::vector<double*> parameterBlocks() const;
+  /// Moves the linearization point of a Euclidean block by d: after x += d the prior's residual is
+  /// what it was (RtkEstimator::translateWindow). Returns false if `address` is not one of its blocks.
+  bool shiftBlock(const double* address, const Eigen::VectorXd& d);
 
  private:
   std::vector<Block> blocks_;

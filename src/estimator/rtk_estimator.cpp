@@ -54,7 +54,8 @@ Eigen::VectorXd normalised(const Eigen::VectorXd& raw, const std::vector<double>
 }  // namespace
 
 RtkEstimator::RtkEstimator(RtkOptions opt, const gnss::NavData& nav, const Eigen::Vector3d& base_pos)
-    : opt_(std::move(opt)), nav_(nav), base_pos_(base_pos), window_(opt_.window_epochs), cmp_(opt_.stochastic) {
+    : opt_(std::move(opt)), nav_(nav), base_pos_(base_pos), window_(opt_.window_epochs), cmp_(opt_.stochastic),
+      bias_monitor_(opt_.bias) {
   const Geodetic g = ecefToGeodetic(base_pos);
   R_enu_ecef_ = rotEcefToEnu(g.lat, g.lon);
 }
@@ -351,6 +352,8 @@ RtkEpochResult RtkEstimator::process(const gnss::ObsEpoch& rover, const gnss::Ob
     }
     solve(5, /*reuse_linearization=*/true);
   }
+
+  if (opt_.bias_monitor == "on" || (opt_.bias_monitor == "auto" && ins_)) checkBias(sd, s, doppler_gated, out);
 
   bool any_phase = false;
   for (const auto& g : phase_groups) any_phase |= g.factor != nullptr;

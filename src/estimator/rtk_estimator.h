@@ -1,8 +1,9 @@
 #pragma once
 // RTK in the sliding window: per epoch, single differences against the base, cycle-slip arcs,
 // DD code and phase groups (one per system and band), Doppler, a constant-velocity motion model,
-// a Ceres solve with residual-based outlier rejection, and integer ambiguity resolution of the
-// window's float ambiguities with partial fixing and validation (optionally fix-and-hold).
+// a Ceres solve with residual-based outlier rejection, a check of the window's place against the
+// code of the last seconds (bias_monitor.h), and integer ambiguity resolution of the window's
+// float ambiguities with partial fixing and validation (optionally fix-and-hold).
 // With enableInertial (rtk-ins) the same window is tightly coupled with the IMU: inertial states
 // (inertial_model.h) joined by preintegration factors instead of the constant-velocity model, the
 // GNSS factors at the antenna through the lever arm, and states on the IMU alone in outages
@@ -11,12 +12,14 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "estimator/bias_monitor.h"
 #include "estimator/gnss_window.h"
 #include "estimator/inertial_model.h"
 #include "estimator/rejection.h"
@@ -63,6 +66,12 @@ struct RtkOptions {
   /// "Session 11": rtk 8.51 m with 0.5 against 7.96 m; rtk-ins 4.77 m against 6.87 m).
   double inertial_cn0_slope_db = 0.5;
   int max_outlier_rounds = 4;
+  /// The window against the consensus of its code over the last seconds (bias_monitor.h); a window
+  /// the consensus calls off is moved to it. "auto": with the IMU (rtk-ins) only; "on", "off".
+  /// Eighty canyon seeds: rtk-ins 4.94 -> 4.12 m mean 3D RMS, rtk 7.66 -> 7.69 m with "on"
+  /// (docs/rtk_ins.md, "Session 13").
+  std::string bias_monitor = "auto";
+  BiasMonitorOptions bias;
   double ratio_threshold = 3.0;      ///< LAMBDA ratio test
   double min_success_rate = 0.99;    ///< bootstrapped success rate of the fixed subset
   int min_fixed = 4;                 ///< fewest ambiguities in a fixed subset
@@ -153,6 +162,11 @@ class RtkEstimator {
   /// epochs that resolve() does not see (IMU only, GNSS dropped); nullopt if H is singular.
   std::optional<Eigen::Matrix3d> latestPositionCovariance();
   void resetWindow();
+  /// Moves the whole window by delta (ECEF, m), its prior and ambiguities along (rtk_fixing.cpp).
+  void translateWindow(const Eigen::Vector3d& delta);
+  /// Feeds the bias monitor this epoch's code at the solved antenna of s and acts on its verdict.
+  void checkBias(const gnss::SdEpoch& sd, EpochState& s, const std::set<gnss::SatId>& reflections,
+                 RtkEpochResult& out);
   // rtk_inertial.cpp: the state of a new epoch and its motion factors (inertial when possible).
   EpochState& addState(GpsTime t, EpochState* prev, double dt, const Eigen::Vector3d& p0,
                        const std::optional<EpochState>& predicted, const std::optional<Eigen::Vector3d>& apriori_vel);
@@ -185,6 +199,9 @@ class RtkEstimator {
   GpsTime last_base_time_{std::numeric_limits<int64_t>::min()};
   std::map<gnss::SatId, double> last_gf_;  ///< rover geometry-free phase, m (CMP ionosphere)
   std::map<gnss::SatId, double> screen_;   ///< setSatelliteScreen
+  WindowBiasMonitor bias_monitor_;
+  /// Per (satellite, band): its latest position (ECEF) and wavelength, for translateWindow.
+  std::map<std::pair<gnss::SatId, char>, std::pair<Eigen::Vector3d, double>> last_los_;
 };
 
 }  // namespace canyon::estimator

@@ -19,6 +19,7 @@
 #include <Eigen/Cholesky>
 
 #include "common/geodesy.h"
+#include "estimator/ambiguity_hold.h"
 #include "estimator/marginalization.h"
 #include "estimator/rtk_estimator.h"
 #include "estimator/rtk_groups.h"
@@ -26,23 +27,6 @@
 
 namespace canyon::estimator {
 namespace {
-
-// Hold constraint of a fixed DD ambiguity: r = (N_i - N_ref - z) / sigma.
-class AmbiguityHold : public ceres::SizedCostFunction<1, 1, 1> {
- public:
-  AmbiguityHold(double z, double sigma) : z_(z), w_(1.0 / sigma) {}
-  bool Evaluate(double const* const* x, double* r, double** j) const override {
-    r[0] = w_ * (x[0][0] - x[1][0] - z_);
-    if (j) {
-      if (j[0]) j[0][0] = w_;
-      if (j[1]) j[1][0] = -w_;
-    }
-    return true;
-  }
-
- private:
-  double z_, w_;
-};
 
 // One DD ambiguity of the window.
 struct Dd {

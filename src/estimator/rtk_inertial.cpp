@@ -33,6 +33,7 @@ void RtkEstimator::resetWindow() {
   window_.reset();
   arcs_.clear();
   last_gf_.clear();
+  bias_monitor_.clear();
 }
 
 std::optional<EpochState> RtkEstimator::predictState(const EpochState& prev, GpsTime t) const {

@@ -82,6 +82,13 @@ void SolveConfig::bind(config::Registry& r) {
   r.add("rtk.doppler_gate_floor_mps", rtk.doppler_gate_floor_mps, "m/s", "sigma of the predicted velocity in the Doppler gate");
   r.add("rtk.innovation_gate_floor_m", rtk.innovation_gate_floor_m, "m", "least prediction sigma in the innovation gate");
   r.add("rtk.max_outlier_rounds", rtk.max_outlier_rounds, "", "DD observations rejected per epoch at most (one per re-solve)");
+  r.add("rtk.bias_monitor", rtk.bias_monitor, "move a window its code of the last seconds calls off (auto: rtk-ins only)", {"auto", "on", "off"});
+  r.add("rtk.bias_span_s", rtk.bias.span_s, "s", "seconds of code in that consensus");
+  r.add("rtk.bias_min_offset_m", rtk.bias.min_offset_m, "m", "smallest offset from the window acted on");
+  r.add("rtk.bias_min_gain", rtk.bias.min_gain, "", "cost drop (squared sigma) needed to call the window off");
+  r.add("rtk.bias_max_sigma_m", rtk.bias.max_sigma_m, "m", "largest sigma of that offset acted on");
+  r.add("rtk.bias_max_offset_m", rtk.bias.max_offset_m, "m", "a larger consensus is not acted on (wall mirror images)");
+  r.add("rtk.bias_decorrelation_m", rtk.bias.decorrelation_m, "m", "code errors decorrelate over this distance between the buffer's ends");
   r.add("rtk.ratio_threshold", rtk.ratio_threshold, "", "ambiguity ratio test threshold");
   r.add("rtk.min_success_rate", rtk.min_success_rate, "", "bootstrapped success rate of a fixed subset");
   r.add("rtk.min_fixed", rtk.min_fixed, "", "fewest ambiguities in a fixed subset");
@@ -165,6 +172,12 @@ void SolveConfig::validate() const {
   if (!(st.cn0_template.quantile > 0.0 && st.cn0_template.quantile < 1.0))
     throw UsageError("rtk.cn0_quantile must be in (0, 1)");
   if (!(st.cn0_template.rolloff_db >= 0.0)) throw UsageError("rtk.cn0_rolloff_db must not be negative");
+  const auto& b = rtk.bias;
+  if (!(b.span_s > 0.0)) throw UsageError("rtk.bias_span_s must be positive");
+  if (!(b.max_sigma_m > 0.0)) throw UsageError("rtk.bias_max_sigma_m must be positive");
+  if (!(b.decorrelation_m > 0.0)) throw UsageError("rtk.bias_decorrelation_m must be positive");
+  if (!(b.min_offset_m >= 0.0 && b.min_offset_m <= b.max_offset_m))
+    throw UsageError("rtk.bias_min_offset_m must lie in [0, rtk.bias_max_offset_m]");
 }
 
 unsigned SolveConfig::systemsMask() const {

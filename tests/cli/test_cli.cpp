@@ -412,6 +412,54 @@ TEST(Cli, RejectionEventsAreMostlyNlosAndAddUpToTheCount) {
 // simulator's labels: the template learned from the signals themselves (gnss/cn0_template.h)
 // puts most NLOS signals, and few LOS ones, more than 3 dB below it. Measured on seed 1's 40 s:
 // 2061 of 2581 NLOS signals (80 %) and 231 of 2130 LOS ones (11 %). The key must leave rtk alone.
+// Seed 61 of the canyon: from the standstill on, rtk-ins sits about 10 m off (a wrong start held
+// by its fixes) and rejects the LOS code that disagrees. Once the vehicle moves, the code of the
+// last seconds agrees on the offset (estimator/bias_monitor.h) and the window is moved to it: the
+// error after the move must be a fraction of the error before, and without the monitor the
+// window stays off.
+TEST(Cli, BiasMonitorMovesAWindowThatTheCodeCallsOff) {
+  int rc = -1;
+  const fs::path dir = simulateInto("bias", "base: urban-canyon\ncamera:\n  rate_hz: 0.1\n", "--duration 40 --seed 61", &rc);
+  ASSERT_EQ(rc, 0);
+  // 3D error by GPS time (ns) of a solution, from eval's per-epoch table.
+  auto errors = [&](const std::string& tag, const std::string& set) {
+    const fs::path pos = dir / (tag + ".pos"), ev = dir / (tag + ".csv");
+    const CliRun r = run("solve --mode rtk-ins --dataset " + (dir / "d").string() + " --out " + pos.string() +
+                         " --events " + ev.string() + set);
+    EXPECT_EQ(r.rc, 0) << r.out;
+    EXPECT_EQ(run("eval --truth " + (dir / "d/truth.csv").string() + " --solution " + pos.string() + " --plots " +
+                  (dir / tag).string()).rc, 0);
+    std::map<int64_t, double> err;
+    std::ifstream f(dir / tag / "eval_epochs.csv");
+    std::string line;
+    std::getline(f, line);
+    while (std::getline(f, line)) {
+      std::stringstream ss(line);
+      std::string c[5];
+      for (auto& x : c) std::getline(ss, x, ',');
+      err[std::llround(std::stod(c[0]) * 10.0)] = std::stod(c[4]);  // 0.1 s ticks
+    }
+    std::vector<int64_t> moves;
+    std::ifstream e(ev);
+    std::getline(e, line);
+    while (std::getline(e, line))
+      if (line.find("moved by") != std::string::npos)
+        moves.push_back(std::llround((std::stod(line.substr(0, 4)) * 604800.0 + std::stod(line.substr(5))) * 10.0));
+    return std::make_pair(err, moves);
+  };
+  const auto [err, moves] = errors("on", "");
+  ASSERT_FALSE(moves.empty()) << "no move in 40 s";
+  const int64_t m = moves.front();
+  ASSERT_TRUE(err.count(m - 1) && err.count(m));
+  EXPECT_GT(err.at(m - 1), 5.0) << "the window was not off before the move";
+  EXPECT_LT(err.at(m), 0.3 * err.at(m - 1)) << err.at(m - 1) << " m before, " << err.at(m) << " m after";
+  const auto [err_off, moves_off] = errors("off", " --set rtk.bias_monitor=off");
+  EXPECT_TRUE(moves_off.empty());
+  ASSERT_TRUE(err_off.count(m + 20));
+  EXPECT_GT(err_off.at(m + 20), 2.0 * err.at(m + 20)) << "2 s after the move";
+  fs::remove_all(dir);
+}
+
 TEST(Cli, Cn0CodeCutOfRtkInsLeavesOutMostlyNlos) {
   const fs::path dir = canyonStart("cn0cut");
   ASSERT_TRUE(fs::exists(dir / "d/gnss/sky.csv"));
