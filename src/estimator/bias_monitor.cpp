@@ -192,8 +192,8 @@ std::optional<BiasVerdict> WindowBiasMonitor::check() {
   v.cost_offset = cost(best, &v.inliers_offset);
   last_offset_ = best;
   const double max_var = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(v.covariance).eigenvalues().maxCoeff();
-  v.off = best.norm() >= opt_.min_offset_m && best.norm() <= opt_.max_offset_m && v.cost_window - v.cost_offset >= opt_.min_gain &&
-          max_var <= opt_.max_sigma_m * opt_.max_sigma_m;
+  v.off = best.norm() >= opt_.min_offset_m && best.norm() <= opt_.max_offset_m &&
+          v.cost_window - v.cost_offset >= opt_.min_gain && max_var <= opt_.max_sigma_m * opt_.max_sigma_m;
   return v;
 }
 

@@ -419,7 +419,8 @@ TEST(Cli, RejectionEventsAreMostlyNlosAndAddUpToTheCount) {
 // window stays off.
 TEST(Cli, BiasMonitorMovesAWindowThatTheCodeCallsOff) {
   int rc = -1;
-  const fs::path dir = simulateInto("bias", "base: urban-canyon\ncamera:\n  rate_hz: 0.1\n", "--duration 40 --seed 61", &rc);
+  const fs::path dir =
+      simulateInto("bias", "base: urban-canyon\ncamera:\n  rate_hz: 0.1\n", "--duration 40 --seed 61", &rc);
   ASSERT_EQ(rc, 0);
   // 3D error by GPS time (ns) of a solution, from eval's per-epoch table.
   auto errors = [&](const std::string& tag, const std::string& set) {
