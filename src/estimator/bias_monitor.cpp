@@ -17,15 +17,26 @@ namespace {
 // nearer, partial one.
 constexpr double kFarthest = 100.0;
 
-// The clock of a group at delta: the median of x_i = e_i + u_i^T delta weighted by 1 / sigma_i^2.
-double weightedMedian(std::vector<std::pair<double, double>>& xw) {
+// z_i = (x_i - c) / sigma_i of one group at delta, x_i = e_i + u_i^T delta and c the median of the
+// x_i weighted by 1 / sigma_i^2 (the group's clock); `xw` is scratch space.
+void groupResiduals(const BiasGroup& g, const Eigen::Vector3d& delta, std::vector<std::pair<double, double>>& xw,
+                    std::vector<double>& z) {
+  xw.clear();
+  z.clear();
+  for (const BiasSignal& s : g.sigs) {
+    z.push_back(s.e + s.u.dot(delta));
+    xw.emplace_back(z.back(), 1.0 / (s.sigma * s.sigma));
+  }
   std::sort(xw.begin(), xw.end());
   double total = 0.0;
   for (const auto& [x, w] : xw) total += w;
-  double acc = 0.0;
+  double acc = 0.0, clock = xw.back().first;
   for (const auto& [x, w] : xw)
-    if ((acc += w) >= 0.5 * total) return x;
-  return xw.back().first;
+    if ((acc += w) >= 0.5 * total) {
+      clock = x;
+      break;
+    }
+  for (std::size_t i = 0; i < z.size(); ++i) z[i] = (z[i] - clock) / g.sigs[i].sigma;
 }
 
 }  // namespace
@@ -61,19 +72,12 @@ double WindowBiasMonitor::cost(const Eigen::Vector3d& delta, int* inliers) const
   double c = 0.0;
   int n = 0;
   std::vector<std::pair<double, double>> xw;
+  std::vector<double> z;
   for (const BiasGroup& g : groups_) {
-    xw.clear();
-    for (const BiasSignal& s : g.sigs) xw.emplace_back(s.e + s.u.dot(delta), 1.0 / (s.sigma * s.sigma));
-    std::vector<std::pair<double, double>> sorted = xw;
-    const double clock = weightedMedian(sorted);
-    for (std::size_t i = 0; i < xw.size(); ++i) {
-      const double z = (xw[i].first - clock) / g.sigs[i].sigma;
-      if (z * z < c2) {
-        c += z * z;
-        ++n;
-      } else {
-        c += c2;
-      }
+    groupResiduals(g, delta, xw, z);
+    for (const double zi : z) {
+      n += zi * zi < c2 ? 1 : 0;
+      c += std::min(zi * zi, c2);
     }
   }
   if (inliers) *inliers = n;
@@ -85,17 +89,13 @@ Eigen::Matrix3d WindowBiasMonitor::refine(const Eigen::Vector3d& at, Eigen::Vect
   Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
   Eigen::Vector3d g = Eigen::Vector3d::Zero();
   std::vector<std::pair<double, double>> xw;
+  std::vector<double> z;
   std::vector<const BiasSignal*> in;
   for (const BiasGroup& grp : groups_) {
-    xw.clear();
-    for (const BiasSignal& s : grp.sigs) xw.emplace_back(s.e + s.u.dot(at), 1.0 / (s.sigma * s.sigma));
-    std::vector<std::pair<double, double>> sorted = xw;
-    const double clock = weightedMedian(sorted);
+    groupResiduals(grp, at, xw, z);
     in.clear();
-    for (std::size_t i = 0; i < xw.size(); ++i) {
-      const double z = (xw[i].first - clock) / grp.sigs[i].sigma;
-      if (z * z < c2) in.push_back(&grp.sigs[i]);
-    }
+    for (std::size_t i = 0; i < z.size(); ++i)
+      if (z[i] * z[i] < c2) in.push_back(&grp.sigs[i]);
     if (in.size() < 2) continue;
     // The clock eliminated: rows centred on the inliers' weighted means.
     double wsum = 0.0, e_mean = 0.0;
