@@ -26,8 +26,9 @@
 // signals (RANSAC); the best is refined by least squares over its inliers with the clocks
 // eliminated, whose normal matrix N gives delta's covariance. NLOS signals disagree with each
 // other, so they stay outliers of every hypothesis; LOS signals agree on the window's true offset.
-// The window is called off when C(0) - C(delta) exceeds a margin, |delta| a floor and delta's
-// sigma stays below a bound.
+// The window is called off when C(0) - C(delta) exceeds a margin, |delta| lies between a floor
+// and a bound, and delta's largest sigma stays below a limit. N^-1 is scaled for the buffer's
+// correlated epochs (decorrelation_m).
 #include <cstdint>
 #include <deque>
 #include <optional>
