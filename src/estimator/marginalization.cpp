@@ -11,6 +11,19 @@
 #include "imu/so3.h"
 
 namespace canyon::estimator {
+namespace {
+
+// S = diag(1 / sqrt(A_ii)) (1 where A_ii is not positive), so that S A S has a unit diagonal.
+// The truncation of unobservable directions is relative to the largest eigenvalue or pivot; on A
+// itself that mixes units: an attitude held by the IMU to microradians (information 1e12) would
+// make every position direction known to worse than 6 cm (information under 250) "unobservable"
+// and drop it from the prior, so the window forgot where it was in exactly its weak directions.
+Eigen::VectorXd jacobiScale(const Eigen::MatrixXd& A) {
+  return A.diagonal().unaryExpr([](double a) { return a > 0.0 ? 1.0 / std::sqrt(a) : 1.0; });
+}
+
+}  // namespace
+
 MarginalizationPrior::MarginalizationPrior(std::vector<Block> blocks, Eigen::MatrixXd J0, Eigen::VectorXd r0)
     : blocks_(std::move(blocks)), J0_(std::move(J0)), r0_(std::move(r0)) {
   for (const auto& b : blocks_) mutable_parameter_block_sizes()->push_back(b.ambient_size);
@@ -105,21 +118,28 @@ const MarginalizationPrior* marginalize(ceres::Problem& problem, const std::vect
     Eigen::MatrixXd Hs = H.bottomRightCorner(k, k);
     Eigen::VectorXd gs = g.tail(k);
     if (m > 0) {
-      // Pseudo-inverse of H_mm through its eigen-decomposition: unobservable directions of the
-      // dropped blocks carry no information and must not inflate the prior.
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (H.topLeftCorner(m, m) + H.topLeftCorner(m, m).transpose()));
+      // Pseudo-inverse of H_mm through the eigen-decomposition of its Jacobi-scaled form:
+      // unobservable directions of the dropped blocks carry no information and must not inflate
+      // the prior.
+      const Eigen::VectorXd sm = jacobiScale(H.topLeftCorner(m, m));
+      const Eigen::MatrixXd Hmm = sm.asDiagonal() * H.topLeftCorner(m, m) * sm.asDiagonal();
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (Hmm + Hmm.transpose()));
       const double tol = eps * std::max(1.0, es.eigenvalues().cwiseAbs().maxCoeff());
       Eigen::VectorXd inv = es.eigenvalues().unaryExpr([tol](double l) { return l > tol ? 1.0 / l : 0.0; });
-      const Eigen::MatrixXd Hmm_inv = es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
+      const Eigen::MatrixXd Hmm_inv =
+          sm.asDiagonal() * (es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose()) * sm.asDiagonal();
       const Eigen::MatrixXd Hkm = H.bottomLeftCorner(k, m);
       Hs -= Hkm * Hmm_inv * Hkm.transpose();
       gs -= Hkm * Hmm_inv * g.head(m);
     }
-    // Square root of H* from its pivoted LDLT, H* = P^T L D L^T P (an order of magnitude cheaper
-    // than the eigendecomposition for the hundred-odd ambiguities of a window):
-    //     J0 = D^(1/2) L^T P,   r0 = D^(-1/2) L^-1 P g*,   so J0^T J0 = H*, J0^T r0 = g*.
-    // Pivots at or below tol (relative to the largest) are unobservable directions: zero rows.
-    const Eigen::LDLT<Eigen::MatrixXd> ldlt(0.5 * (Hs + Hs.transpose()));
+    // Square root of H* from the pivoted LDLT of its Jacobi-scaled form A = S H* S (an order of
+    // magnitude cheaper than the eigendecomposition for the hundred-odd ambiguities of a window):
+    //     A = P^T L D L^T P,   J0 = D^(1/2) L^T P S^-1,   r0 = D^(-1/2) L^-1 P S g*,
+    // so J0^T J0 = H*, J0^T r0 = g*. Pivots at or below tol (relative to the largest) are
+    // unobservable directions: zero rows.
+    const Eigen::VectorXd sk = jacobiScale(Hs);
+    const Eigen::MatrixXd A = sk.asDiagonal() * Hs * sk.asDiagonal();
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(0.5 * (A + A.transpose()));
     const Eigen::VectorXd d = ldlt.vectorD();
     const double tol = eps * std::max(1.0, d.cwiseAbs().maxCoeff());
     Eigen::VectorXd s(k), s_inv(k);
@@ -128,8 +148,8 @@ const MarginalizationPrior* marginalize(ceres::Problem& problem, const std::vect
       s_inv(i) = d(i) > tol ? 1.0 / std::sqrt(d(i)) : 0.0;
     }
     const Eigen::MatrixXd PtL = ldlt.transpositionsP().transpose() * Eigen::MatrixXd(ldlt.matrixL());
-    const Eigen::MatrixXd J0 = s.asDiagonal() * PtL.transpose();
-    const Eigen::VectorXd r0 = s_inv.asDiagonal() * ldlt.matrixL().solve(ldlt.transpositionsP() * gs);
+    const Eigen::MatrixXd J0 = s.asDiagonal() * PtL.transpose() * sk.cwiseInverse().asDiagonal();
+    const Eigen::VectorXd r0 = s_inv.asDiagonal() * ldlt.matrixL().solve(ldlt.transpositionsP() * sk.cwiseProduct(gs));
     std::vector<MarginalizationPrior::Block> blocks;
     for (double* p : keep) {
       const BlockLayout::Block& b = *layout.find(p);

@@ -90,6 +90,46 @@ TEST(Marginalization, LinearChainMatchesFullSolution) {
   EXPECT_LT((cov_win - cov_full).cwiseAbs().maxCoeff(), 1e-9);
 }
 
+// Units mix in a window: attitudes the IMU holds to microradians (information 1e12) next to
+// positions the code knows to a metre (information 1). Marginalizing must keep the weak
+// directions: a truncation relative to the largest pivot of the unscaled matrix dropped them, and
+// the window then drifted along them to wherever its remaining code pointed.
+TEST(Marginalization, BadlyScaledChainKeepsItsWeakDirections) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0, 1);
+  // Coordinate 0 of every block is stiff (coefficients 1e6), coordinate 1 is weak.
+  auto linear = [&](double w) {
+    LinearFactor f{{1e6 * n(rng), n(rng)}, {1e6 * n(rng), n(rng)}, n(rng), w};
+    return f;
+  };
+  std::vector<LinearFactor> f01, f12;
+  for (int i = 0; i < 3; ++i) f01.push_back(linear(1.0)), f12.push_back(linear(1.0));
+  auto build = [&](ceres::Problem& p, double* x0, double* x1, double* x2) {
+    p.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorFactor, 2, 2>(new PriorFactor{{1, 2}, 1.0}), nullptr, x0);
+    for (auto& f : f01) p.AddResidualBlock(new ceres::AutoDiffCostFunction<LinearFactor, 1, 2, 2>(new LinearFactor(f)), nullptr, x0, x1);
+    for (auto& f : f12) p.AddResidualBlock(new ceres::AutoDiffCostFunction<LinearFactor, 1, 2, 2>(new LinearFactor(f)), nullptr, x1, x2);
+  };
+  double a0[2] = {0, 0}, a1[2] = {0, 0}, a2[2] = {0, 0};
+  ceres::Problem full(opts());
+  build(full, a0, a1, a2);
+  solve(full);
+  const Eigen::MatrixXd cov_full = informationMatrix(full, {a0, a1, a2}).inverse().bottomRightCorner(4, 4);
+
+  double b0[2] = {0, 0}, b1[2] = {0, 0}, b2[2] = {0, 0};
+  ceres::Problem win(opts());
+  build(win, b0, b1, b2);
+  solve(win);
+  ASSERT_NE(marginalize(win, {b0}), nullptr);
+  solve(win);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(b1[i], a1[i], 1e-6 * (1.0 + std::abs(a1[i])));
+    EXPECT_NEAR(b2[i], a2[i], 1e-6 * (1.0 + std::abs(a2[i])));
+  }
+  const Eigen::MatrixXd cov_win = informationMatrix(win, {b1, b2}).inverse();
+  for (int i = 0; i < 4; ++i)  // each variance to 1e-6 of itself: they span twelve decades
+    EXPECT_NEAR(cov_win(i, i), cov_full(i, i), 1e-6 * cov_full(i, i)) << i;
+}
+
 // The prior's analytic Jacobian agrees with central differences, including on a manifold block.
 // At the linearization point it is exact; away from it the manifold part is first order (the
 // Jacobian of Minus is taken as the inverse of PlusJacobian), so a small offset must still agree
