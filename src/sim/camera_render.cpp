@@ -32,7 +32,7 @@ StereoRenderer::StereoRenderer(const World& world) : world_(world), color_(world
   const CameraSpec& cam = world.scenario.camera;
   textures_ = std::make_unique<TextureBank>(world.grid, world.scenario.traffic.cutout_dir, color_, world.scenario.city.seed);
   scene_ = std::make_unique<Scene>(world, *textures_);
-  model_ = PinholeRadtan::fromSpec(cam);
+  model_ = vision::CameraModel::fromCalibration(world.calibration.cameras[0]);
   for (int k = 0; k < 2; ++k) T_b_c_[k] = world.calibration.cameras[static_cast<std::size_t>(k)].T_b_c;
 
   // Undistortion map: output pixel -> undistorted canvas point.
@@ -40,7 +40,7 @@ StereoRenderer::StereoRenderer(const World& world) : world_(world), color_(world
   double u0 = 1e300, u1 = -1e300, v0 = 1e300, v1 = -1e300;
   for (int v = 0; v < cam.height; ++v)
     for (int u = 0; u < cam.width; ++u) {
-      const Eigen::Vector2d x = model_.undistort({(u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy});
+      const Eigen::Vector2d x = model_.pixelToNormalized({u, v});
       const double uc = cam.fx * x.x() + cam.cx, vc = cam.fy * x.y() + cam.cy;
       mx.at<float>(v, u) = static_cast<float>(uc), my.at<float>(v, u) = static_cast<float>(vc);
       u0 = std::min(u0, uc), u1 = std::max(u1, uc), v0 = std::min(v0, vc), v1 = std::max(v1, vc);
@@ -85,7 +85,7 @@ void StereoRenderer::collect(const std::vector<SceneQuad>& quads, const Eigen::I
                              std::vector<RasterFace>& faces) const {
   const Eigen::Vector3d C = T_w_c.translation();
   const Eigen::Matrix3d R_c_w = T_w_c.linear().transpose();
-  const double fx = model_.fx, fy = model_.fy, range = world_.scenario.camera.max_range_m;
+  const double fx = model_.fx(), fy = model_.fy(), range = world_.scenario.camera.max_range_m;
   const double right = canvas_size_.width - 0.5 - ccx_, left = -0.5 - ccx_;
   const double bottom = canvas_size_.height - 0.5 - ccy_, top = -0.5 - ccy_;
   Eigen::Matrix3d K;

@@ -20,11 +20,12 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
-#include "sim/camera_model.h"
+#include "sim/camera_mount.h"
 #include "sim/rasterizer.h"
 #include "sim/scene.h"
 #include "sim/texture_bank.h"
 #include "sim/world.h"
+#include "vision/camera_model.h"
 
 namespace canyon::sim {
 
@@ -52,7 +53,7 @@ class StereoRenderer {
 
   /// Extra static faces drawn with the city (calibration targets, test markers).
   void addStaticQuad(const SceneQuad& q) { scene_->addStatic(q); }
-  const PinholeRadtan& model() const { return model_; }
+  const vision::CameraModel& model() const { return model_; }
   cv::Size canvasSize() const { return canvas_size_; }
 
  private:
@@ -63,7 +64,7 @@ class StereoRenderer {
   const World& world_;
   std::unique_ptr<TextureBank> textures_;
   std::unique_ptr<Scene> scene_;
-  PinholeRadtan model_;
+  vision::CameraModel model_;  ///< cam0 from calib.yaml (cam1 has the same intrinsics)
   Eigen::Isometry3d T_b_c_[2];
   cv::Size canvas_size_;
   double ccx_ = 0, ccy_ = 0;  // canvas principal point

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "sim/camera_model.h"
+#include "sim/camera_mount.h"
 #include "sim/city_builder.h"
 #include "sim/imu_synth.h"
 #include "sim/route.h"

@@ -32,9 +32,7 @@ Eigen::Vector2d projectWithCalib(const CameraCalibration& c, const Eigen::Isomet
   return {c.fx * xd + c.cx, c.fy * yd + c.cy};
 }
 
-Eigen::Vector2d undistortPx(const PinholeRadtan& m, const Eigen::Vector2d& uv) {
-  return m.undistort({(uv.x() - m.cx) / m.fx, (uv.y() - m.cy) / m.fy});
-}
+Eigen::Vector2d undistortPx(const vision::CameraModel& m, const Eigen::Vector2d& uv) { return m.pixelToNormalized(uv); }
 
 Eigen::Vector2d locateCorner(const cv::Mat& img, const Eigen::Vector2d& guess) {
   std::vector<cv::Point2f> pts = {cv::Point2f(static_cast<float>(std::round(guess.x())), static_cast<float>(std::round(guess.y())))};
@@ -172,8 +170,9 @@ TEST(Camera, MovingObjectsAppearInTheLabels) {
             for (double h : {0.0, 1.0}) {
               const Eigen::Vector2d q = pose.center_w + a * o.size.x() * fx + b * o.size.y() * fy;
               const Eigen::Vector3d pc = T_c_w * Eigen::Vector3d(q.x(), q.y(), h * o.size.z());
-              Eigen::Vector2d uv;
-              in_front = in_front && renderer.model().project(pc, uv);
+              const auto px = renderer.model().project(pc);
+              in_front = in_front && px;
+              const Eigen::Vector2d uv = px.value_or(Eigen::Vector2d::Zero());
               u0 = std::min(u0, uv.x()), u1 = std::max(u1, uv.x()), v0 = std::min(v0, uv.y()), v1 = std::max(v1, uv.y());
             }
         if (!in_front) continue;
@@ -194,8 +193,9 @@ TEST(Camera, MovingObjectsAppearInTheLabels) {
           if (cand.dot(to_cam) > n.dot(to_cam)) n = cand;
         const double half = std::abs(n.dot(fx)) > 0.5 ? 0.5 * o.size.x() : 0.5 * o.size.y();
         const Eigen::Vector3d p_c = T_c_w * (centre + half * n);
-        Eigen::Vector2d uv;
-        if (!renderer.model().project(p_c, uv) || p_c.z() > 60.0) continue;
+        const auto projected = renderer.model().project(p_c);
+        if (!projected || p_c.z() > 60.0) continue;
+        const Eigen::Vector2d& uv = *projected;
         const cv::Point px(static_cast<int>(std::round(uv.x())), static_cast<int>(std::round(uv.y())));
         if (px.x < 3 || px.y < 3 || px.x > im.label.cols - 4 || px.y > im.label.rows - 4) continue;
         if (std::abs(im.depth.at<float>(px) - p_c.z()) > 0.02 * p_c.z()) continue;  // hidden
