@@ -48,10 +48,47 @@ void solve(ceres::Problem& p) {
   ceres::Solve(so, &p, &s);
 }
 
+// The chain x0 - x1 - x2 with a prior on x0, solved in full and as a window from which x0 is
+// marginalized (after a perturbation `shift_x0` of x0's linearization point, and of x1's by
+// `shift_x1`, which a linear problem must not notice): (x1, x2) and their covariance both ways.
+struct ChainSolutions {
+  Eigen::Vector4d full, window;
+  Eigen::Matrix4d cov_full, cov_window;
+};
+
+ChainSolutions solveChainBothWays(const PriorFactor& prior, const std::vector<LinearFactor>& f01,
+                                  const std::vector<LinearFactor>& f12, const Eigen::Vector2d& shift_x0,
+                                  const Eigen::Vector2d& shift_x1) {
+  auto build = [&](ceres::Problem& p, double* x0, double* x1, double* x2) {
+    p.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorFactor, 2, 2>(new PriorFactor(prior)), nullptr, x0);
+    for (auto& f : f01) p.AddResidualBlock(new ceres::AutoDiffCostFunction<LinearFactor, 1, 2, 2>(new LinearFactor(f)), nullptr, x0, x1);
+    for (auto& f : f12) p.AddResidualBlock(new ceres::AutoDiffCostFunction<LinearFactor, 1, 2, 2>(new LinearFactor(f)), nullptr, x1, x2);
+  };
+  ChainSolutions out;
+  double a0[2] = {0, 0}, a1[2] = {0, 0}, a2[2] = {0, 0};
+  ceres::Problem full(opts());
+  build(full, a0, a1, a2);
+  solve(full);
+  out.full << a1[0], a1[1], a2[0], a2[1];
+  out.cov_full = informationMatrix(full, {a0, a1, a2}).inverse().bottomRightCorner(4, 4);
+
+  double b0[2] = {0, 0}, b1[2] = {0, 0}, b2[2] = {0, 0};
+  ceres::Problem win(opts());
+  build(win, b0, b1, b2);
+  solve(win);
+  b0[0] += shift_x0(0), b0[1] += shift_x0(1), b1[0] += shift_x1(0), b1[1] += shift_x1(1);
+  EXPECT_NE(marginalize(win, {b0}), nullptr);
+  EXPECT_EQ(win.NumParameterBlocks(), 2);
+  solve(win);
+  out.window << b1[0], b1[1], b2[0], b2[1];
+  out.cov_window = informationMatrix(win, {b1, b2}).inverse();
+  return out;
+}
+
 }  // namespace
 
 // On a linear Gaussian chain x0 - x1 - x2, marginalizing x0 must leave the same estimate and
-// covariance of (x1, x2) as solving the full problem.
+// covariance of (x1, x2) as solving the full problem, whatever the linearization point.
 TEST(Marginalization, LinearChainMatchesFullSolution) {
   std::mt19937 rng(3);
   std::normal_distribution<double> n(0, 1);
@@ -60,34 +97,9 @@ TEST(Marginalization, LinearChainMatchesFullSolution) {
     f01.push_back({{n(rng), n(rng)}, {n(rng), n(rng)}, n(rng), 2.0});
     f12.push_back({{n(rng), n(rng)}, {n(rng), n(rng)}, n(rng), 1.5});
   }
-  auto build = [&](ceres::Problem& p, double* x0, double* x1, double* x2) {
-    p.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorFactor, 2, 2>(new PriorFactor{{1, 2}, 4.0}), nullptr, x0);
-    for (auto& f : f01) p.AddResidualBlock(new ceres::AutoDiffCostFunction<LinearFactor, 1, 2, 2>(new LinearFactor(f)), nullptr, x0, x1);
-    for (auto& f : f12) p.AddResidualBlock(new ceres::AutoDiffCostFunction<LinearFactor, 1, 2, 2>(new LinearFactor(f)), nullptr, x1, x2);
-  };
-  double a0[2] = {0, 0}, a1[2] = {0, 0}, a2[2] = {0, 0};
-  ceres::Problem full(opts());
-  build(full, a0, a1, a2);
-  solve(full);
-  const Eigen::MatrixXd H_full = informationMatrix(full, {a0, a1, a2});
-  const Eigen::MatrixXd cov_full = H_full.inverse().bottomRightCorner(4, 4);
-
-  double b0[2] = {0, 0}, b1[2] = {0, 0}, b2[2] = {0, 0};
-  ceres::Problem win(opts());
-  build(win, b0, b1, b2);
-  solve(win);
-  // Perturb the linearization point: for a linear problem the prior must not depend on it.
-  b0[0] += 0.3;
-  b1[1] -= 0.2;
-  ASSERT_NE(marginalize(win, {b0}), nullptr);
-  EXPECT_EQ(win.NumParameterBlocks(), 2);
-  solve(win);
-  EXPECT_NEAR(b1[0], a1[0], 1e-6);
-  EXPECT_NEAR(b1[1], a1[1], 1e-6);
-  EXPECT_NEAR(b2[0], a2[0], 1e-6);
-  EXPECT_NEAR(b2[1], a2[1], 1e-6);
-  const Eigen::MatrixXd cov_win = informationMatrix(win, {b1, b2}).inverse();
-  EXPECT_LT((cov_win - cov_full).cwiseAbs().maxCoeff(), 1e-9);
+  const ChainSolutions s = solveChainBothWays({{1, 2}, 4.0}, f01, f12, {0.3, 0.0}, {0.0, -0.2});
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(s.window(i), s.full(i), 1e-6) << i;
+  EXPECT_LT((s.cov_window - s.cov_full).cwiseAbs().maxCoeff(), 1e-9);
 }
 
 // Units mix in a window: attitudes the IMU holds to microradians (information 1e12) next to
@@ -98,36 +110,15 @@ TEST(Marginalization, BadlyScaledChainKeepsItsWeakDirections) {
   std::mt19937 rng(5);
   std::normal_distribution<double> n(0, 1);
   // Coordinate 0 of every block is stiff (coefficients 1e6), coordinate 1 is weak.
-  auto linear = [&](double w) {
-    LinearFactor f{{1e6 * n(rng), n(rng)}, {1e6 * n(rng), n(rng)}, n(rng), w};
-    return f;
-  };
+  auto linear = [&] { return LinearFactor{{1e6 * n(rng), n(rng)}, {1e6 * n(rng), n(rng)}, n(rng), 1.0}; };
   std::vector<LinearFactor> f01, f12;
-  for (int i = 0; i < 3; ++i) f01.push_back(linear(1.0)), f12.push_back(linear(1.0));
-  auto build = [&](ceres::Problem& p, double* x0, double* x1, double* x2) {
-    p.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorFactor, 2, 2>(new PriorFactor{{1, 2}, 1.0}), nullptr, x0);
-    for (auto& f : f01) p.AddResidualBlock(new ceres::AutoDiffCostFunction<LinearFactor, 1, 2, 2>(new LinearFactor(f)), nullptr, x0, x1);
-    for (auto& f : f12) p.AddResidualBlock(new ceres::AutoDiffCostFunction<LinearFactor, 1, 2, 2>(new LinearFactor(f)), nullptr, x1, x2);
-  };
-  double a0[2] = {0, 0}, a1[2] = {0, 0}, a2[2] = {0, 0};
-  ceres::Problem full(opts());
-  build(full, a0, a1, a2);
-  solve(full);
-  const Eigen::MatrixXd cov_full = informationMatrix(full, {a0, a1, a2}).inverse().bottomRightCorner(4, 4);
-
-  double b0[2] = {0, 0}, b1[2] = {0, 0}, b2[2] = {0, 0};
-  ceres::Problem win(opts());
-  build(win, b0, b1, b2);
-  solve(win);
-  ASSERT_NE(marginalize(win, {b0}), nullptr);
-  solve(win);
-  for (int i = 0; i < 2; ++i) {
-    EXPECT_NEAR(b1[i], a1[i], 1e-6 * (1.0 + std::abs(a1[i])));
-    EXPECT_NEAR(b2[i], a2[i], 1e-6 * (1.0 + std::abs(a2[i])));
+  for (int i = 0; i < 3; ++i) f01.push_back(linear()), f12.push_back(linear());
+  const ChainSolutions s = solveChainBothWays({{1, 2}, 1.0}, f01, f12, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero());
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_NEAR(s.window(i), s.full(i), 1e-6 * (1.0 + std::abs(s.full(i)))) << i;
+    // each variance to 1e-6 of itself: they span twelve decades
+    EXPECT_NEAR(s.cov_window(i, i), s.cov_full(i, i), 1e-6 * s.cov_full(i, i)) << i;
   }
-  const Eigen::MatrixXd cov_win = informationMatrix(win, {b1, b2}).inverse();
-  for (int i = 0; i < 4; ++i)  // each variance to 1e-6 of itself: they span twelve decades
-    EXPECT_NEAR(cov_win(i, i), cov_full(i, i), 1e-6 * cov_full(i, i)) << i;
 }
 
 // The prior's analytic Jacobian agrees with central differences, including on a manifold block.
