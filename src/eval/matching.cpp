@@ -136,7 +136,7 @@ MatchResult matchToTruth(const std::vector<SolutionEpoch>& solution, std::vector
       ++r.unmatched;
       continue;
     }
-    r.errors.push_back({e.time, e.quality, enuError(e.pos, *p), interp});
+    r.errors.push_back({e.time, e.quality, enuError(e.pos, *p), interp, enuCovariance(e)});
   }
   if (!solution.empty()) {
     const int64_t tol = toNs(opt.exact_tol_s);
@@ -158,7 +158,7 @@ MatchResult matchToPoint(const std::vector<SolutionEpoch>& solution, const Eigen
       ++r.no_solution;
       continue;
     }
-    r.errors.push_back({e.time, e.quality, enuError(e.pos, truth_ecef), false});
+    r.errors.push_back({e.time, e.quality, enuError(e.pos, truth_ecef), false, enuCovariance(e)});
   }
   return r;
 }

@@ -36,6 +36,7 @@ struct EpochError {
   Quality quality = Quality::None;
   Eigen::Vector3d enu = Eigen::Vector3d::Zero();  ///< solution - truth, ENU at truth, m
   bool interpolated = false;                      ///< truth interpolated (not within exact_tol_s)
+  Eigen::Matrix3d cov_enu = Eigen::Matrix3d::Zero();  ///< the solution's own covariance, ENU, m^2
 };
 
 struct MatchResult {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Cholesky>
+
 namespace canyon {
 namespace {
 
@@ -15,6 +17,20 @@ double ratio(std::size_t a, std::size_t b) {
 
 // Capped at 1 (a solution denser than its nominal rate in places); NaN stays NaN.
 double capAtOne(double x) { return x > 1.0 ? 1.0 : x; }
+
+// NEES of each epoch whose covariance is positive definite (see metrics.h).
+void consistency(const std::vector<const EpochError*>& epochs, GroupMetrics& g) {
+  std::vector<double> nees;
+  for (const EpochError* e : epochs) {
+    const Eigen::LLT<Eigen::Matrix3d> llt(e->cov_enu);
+    if (llt.info() != Eigen::Success || !e->cov_enu.allFinite()) continue;
+    nees.push_back(e->enu.dot(llt.solve(e->enu)));
+  }
+  g.covariance_epochs = nees.size();
+  const auto inside = std::count_if(nees.begin(), nees.end(), [](double x) { return x <= kNees3Sigma; });
+  g.inside_3sigma = ratio(static_cast<std::size_t>(inside), nees.size());
+  g.median_nees = percentile(std::move(nees), 50);
+}
 
 }  // namespace
 
@@ -71,11 +87,14 @@ EvalMetrics computeMetrics(const MatchResult& m, double threshold) {
   r.match.errors.clear();
   r.wrong_fix_threshold_m = threshold;
   std::vector<Eigen::Vector3d> all, fixed;
+  std::vector<const EpochError*> all_epochs, fixed_epochs;
   all.reserve(m.errors.size());
   for (const auto& e : m.errors) {
     all.push_back(e.enu);
+    all_epochs.push_back(&e);
     if (e.quality != Quality::Fixed) continue;
     fixed.push_back(e.enu);
+    fixed_epochs.push_back(&e);
     if (e.enu.norm() > threshold) ++r.wrong_fixes;
   }
   r.fixed_epochs = fixed.size();
@@ -84,6 +103,8 @@ EvalMetrics computeMetrics(const MatchResult& m, double threshold) {
            errorStats(all)};
   r.fixed = {fixed.size(), capAtOne(ratio(fixed.size(), m.expected_epochs)), fixed.empty() ? kNaN : 1.0, wrong,
              errorStats(fixed)};
+  consistency(all_epochs, r.all);
+  consistency(fixed_epochs, r.fixed);
   return r;
 }
 

@@ -9,6 +9,10 @@
 //  - availability: matched epochs of the group / MatchResult::expected_epochs (capped at 1).
 //  - fix rate: fixed epochs / matched epochs.
 //  - wrong-fix rate: fixed epochs with 3D error > wrong_fix_threshold_m (0.10 m) / fixed epochs.
+//  - consistency of the solution's own covariance C (ENU), over the epochs whose C is positive
+//    definite: NEES = e^T C^-1 e with e the ENU error. For an honest C it follows chi^2 with 3
+//    degrees of freedom: inside the 3-sigma ellipsoid (NEES <= 14.16) at 99.73 % of the epochs,
+//    median 2.37. Fewer inside and a larger median mean an over-confident C.
 // Quantities of an empty group are NaN.
 #include <cstddef>
 #include <vector>
@@ -40,7 +44,13 @@ struct GroupMetrics {
   double fix_rate = 0;        ///< fraction of this group's epochs that are fixed
   double wrong_fix_rate = 0;  ///< fraction of fixed epochs (same for both groups)
   ErrorStats error;
+  std::size_t covariance_epochs = 0;  ///< epochs with a positive definite covariance
+  double inside_3sigma = 0;   ///< fraction of those with NEES <= kNees3Sigma
+  double median_nees = 0;
 };
+
+constexpr double kNees3Sigma = 14.1564;  ///< chi^2, 3 degrees of freedom, at 99.73 %
+constexpr double kNeesMedian = 2.366;    ///< its median
 
 struct EvalMetrics {
   MatchResult match;  ///< counts, without the per-epoch errors

@@ -42,7 +42,10 @@ void groupJson(JsonWriter& j, const char* key, const GroupMetrics& g) {
       .value("epochs", g.epochs)
       .value("availability", g.availability)
       .value("fix_rate", g.fix_rate)
-      .value("wrong_fix_rate", g.wrong_fix_rate);
+      .value("wrong_fix_rate", g.wrong_fix_rate)
+      .value("covariance_epochs", g.covariance_epochs)
+      .value("inside_3sigma", g.inside_3sigma)
+      .value("median_nees", g.median_nees);
   for (const auto& f : kFigures) j.value(f.key, g.error.*f.field);
   j.endObject();
 }
@@ -65,7 +68,13 @@ void printReport(std::ostream& out, const EvalMetrics& m, const ReportInfo& info
                      pct(m.fixed.wrong_fix_rate));
   for (const auto& f : kFigures)
     out << fmt::format("{:<20}{}{}\n", f.label, metres(m.all.error.*f.field), metres(m.fixed.error.*f.field));
+  const auto nees = [](double v) { return std::isfinite(v) ? fmt::format("{:10.2f}", v) : fmt::format("{:>10}", "-"); };
+  out << fmt::format("{:<20}{}{}\n", "inside 3 sigma (%)", pct(m.all.inside_3sigma), pct(m.fixed.inside_3sigma));
+  out << fmt::format("{:<20}{}{}\n", "median NEES", nees(m.all.median_nees), nees(m.fixed.median_nees));
   out << fmt::format("(wrong fix: fixed epoch with 3D error > {:.2f} m)\n", m.wrong_fix_threshold_m);
+  out << fmt::format("(the solution's covariance, over {} epochs that have one: honest gives 99.73 % inside its "
+                     "3-sigma ellipsoid and a median NEES of {:.2f})\n",
+                     m.all.covariance_epochs, kNeesMedian);
 }
 
 std::string reportJson(const EvalMetrics& m, const ReportInfo& info) {

@@ -1,5 +1,8 @@
 // Error statistics on error sets with known answers.
 #include <cmath>
+#include <random>
+
+#include <Eigen/Cholesky>
 
 #include <gtest/gtest.h>
 
@@ -100,4 +103,31 @@ TEST(Metrics, EmptyGroupsAreNaN) {
 TEST(Metrics, AvailabilityIsCappedAtOne) {
   const EvalMetrics r = computeMetrics(withErrors({{Quality::Fixed, Eigen::Vector3d::Zero()}, {Quality::Fixed, Eigen::Vector3d::Zero()}, {Quality::Fixed, Eigen::Vector3d::Zero()}}, 2));
   EXPECT_DOUBLE_EQ(r.all.availability, 1.0);
+}
+
+// Errors drawn from the covariance that the solution reports: NEES is chi^2 with 3 degrees of
+// freedom. The same errors with a covariance 100 times too small are caught, and epochs without a
+// covariance are left out of the count.
+TEST(Metrics, ConsistencyOfTheSolutionCovariance) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0, 1);
+  Eigen::Matrix3d C;
+  C << 0.04, 0.01, 0.0, 0.01, 0.09, -0.02, 0.0, -0.02, 0.25;
+  const Eigen::Matrix3d L = C.llt().matrixL();
+  MatchResult honest, over;
+  for (int i = 0; i < 20000; ++i) {
+    const Eigen::Vector3d e = L * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    const GpsTime t = GpsTime::fromWeekTow(2300, i);
+    honest.errors.push_back({t, Quality::Float, e, false, C});
+    over.errors.push_back({t, Quality::Float, e, false, C / 100.0});
+  }
+  honest.errors.push_back({GpsTime::fromWeekTow(2300, 20000), Quality::Float, Eigen::Vector3d(9, 9, 9), false,
+                           Eigen::Matrix3d::Zero()});  // no covariance: not counted
+  const EvalMetrics h = computeMetrics(honest), o = computeMetrics(over);
+  EXPECT_EQ(h.all.covariance_epochs, 20000u);
+  EXPECT_NEAR(h.all.inside_3sigma, 0.9973, 0.002);
+  EXPECT_NEAR(h.all.median_nees, kNeesMedian, 0.08);
+  EXPECT_LT(o.all.inside_3sigma, 0.05);
+  EXPECT_NEAR(o.all.median_nees, 100.0 * kNeesMedian, 8.0);
+  EXPECT_TRUE(std::isnan(h.fixed.inside_3sigma));  // no fixed epochs
 }
