@@ -39,7 +39,8 @@ struct DenseSolverOptions {
   /// Relative to |x|, as Ceres': with ECEF positions in x (|x| about 2e7 for ten states) any step
   /// under about 0.2 in norm (metres, half-radians, cycles) ends the solve. Most rtk-ins solves
   /// end that way. An absolute test that iterates to convergence was measured: 1.75x the time,
-  /// and a worse forty-seed canyon mean (docs/rtk_ins.md, "Session 9"). So it stays.
+  /// and a worse forty-seed canyon mean (docs/rtk_ins.md, "Session 9"); with session 14's
+  /// marginalization fix an absolute 1 mm stop gives the same eighty-seed means. So it stays.
   double parameter_tolerance = 1e-8;
   /// Start from the linearization kept by the last solve, updated by removeResidualBlock() and
   /// addedResidualBlock(), instead of linearizing again. Only for a problem that changed in no
